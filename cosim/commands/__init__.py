@@ -1,0 +1,1 @@
+"""One module per ``ftac`` subcommand (see :mod:`cosim.cli`)."""

@@ -1,0 +1,17 @@
+"""``ftac plot``: not available yet."""
+
+from __future__ import annotations
+
+import argparse
+
+from aircraft.errors import FtacError
+
+HELP = "plot (not available yet)"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("rest", nargs="*")
+
+
+def run(args: argparse.Namespace) -> int:
+    raise FtacError("'plot' is not implemented yet")

@@ -1,0 +1,17 @@
+"""``ftac run``: not available yet."""
+
+from __future__ import annotations
+
+import argparse
+
+from aircraft.errors import FtacError
+
+HELP = "run (not available yet)"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("rest", nargs="*")
+
+
+def run(args: argparse.Namespace) -> int:
+    raise FtacError("'run' is not implemented yet")

@@ -1,0 +1,160 @@
+"""The contract every plant implements, and the registry that lets a scenario name one.
+
+A plant owns the true aircraft state and its actuators. The loop hands it actuator commands and
+the fault state of every actuator, once per control step, and reads back a :class:`PlantOutput`.
+The loop, the metrics and the tests never ask which plant they have.
+
+Actuators are indexed by :data:`ACTUATOR_NAMES`; positions and commands are in degrees for the
+surfaces (positive = trailing edge down) and in newtons of thrust for each engine.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from aircraft.errors import FtacError
+from aircraft.trim_point import TrimPoint
+
+__all__ = [
+    "ACTUATOR_NAMES",
+    "ACTUATOR_UNITS",
+    "ENGINES",
+    "MODE_FLOAT",
+    "MODE_HARDOVER_NEG",
+    "MODE_HARDOVER_POS",
+    "MODE_NORMAL",
+    "MODE_STUCK",
+    "N_ACTUATORS",
+    "PLANTS",
+    "SURFACES",
+    "FaultState",
+    "FlightCondition",
+    "Plant",
+    "PlantOutput",
+    "make_plant",
+]
+
+ACTUATOR_NAMES: tuple[str, ...] = (
+    "elevator_inner",
+    "elevator_outer",
+    "stabilizer",
+    "engine_1",
+    "engine_2",
+    "engine_3",
+    "engine_4",
+)
+ACTUATOR_UNITS: tuple[str, ...] = ("deg", "deg", "deg", "N", "N", "N", "N")
+N_ACTUATORS = len(ACTUATOR_NAMES)
+SURFACES = slice(0, 3)
+ENGINES = slice(3, 7)
+
+# Fault modes an actuator can be in (see cosim.faults). Gain and bias apply in MODE_NORMAL.
+MODE_NORMAL = 0
+MODE_STUCK = 1  # holds the position it had at onset
+MODE_HARDOVER_POS = 2  # drives to its upper position limit at its rate limit
+MODE_HARDOVER_NEG = 3  # drives to its lower position limit at its rate limit
+MODE_FLOAT = 4  # zero effectiveness: the surface produces no force (position reads 0)
+
+
+@dataclass(frozen=True)
+class FlightCondition:
+    """Where a plant trims: straight, steady flight, elevators held at ``elevator_deg``."""
+
+    altitude_m: float
+    airspeed_mps: float
+    flight_path_rad: float = 0.0
+    elevator_deg: float = 0.0
+
+
+@dataclass
+class FaultState:
+    """The fault stage's output for one step: ``u_F = gain * u + bias`` per actuator (Eq. 19)
+    while ``mode`` is MODE_NORMAL; other modes override the command. Arrays of shape (7,)
+    indexed by :data:`ACTUATOR_NAMES`; ``bias`` is in the actuator's unit (deg or N)."""
+
+    gain: np.ndarray = field(default_factory=lambda: np.ones(N_ACTUATORS))
+    bias: np.ndarray = field(default_factory=lambda: np.zeros(N_ACTUATORS))
+    mode: np.ndarray = field(default_factory=lambda: np.zeros(N_ACTUATORS, dtype=np.int64))
+
+    @classmethod
+    def healthy(cls) -> FaultState:
+        return cls()
+
+
+@dataclass
+class PlantOutput:
+    """True state of the plant after a step (never shown to a controller directly).
+
+    Angles in rad, rates in rad/s, airspeed true in m/s, altitude in m.
+    ``actuator_positions`` has shape (7,), indexed by :data:`ACTUATOR_NAMES` (deg, N).
+    Lateral-directional fields are zero on the longitudinal reduced plant.
+    """
+
+    t_s: float
+    airspeed_mps: float
+    alpha_rad: float
+    q_radps: float
+    theta_rad: float
+    altitude_m: float
+    actuator_positions: np.ndarray
+    phi_rad: float = 0.0
+    beta_rad: float = 0.0
+    p_radps: float = 0.0
+    r_radps: float = 0.0
+
+
+@runtime_checkable
+class Plant(Protocol):
+    """A simulated aircraft stepped at a fixed rate.
+
+    Constructed as ``Plant(dt_s=..., actuator_model="ideal"|"realistic", uncertainty={...})``;
+    ``uncertainty`` maps Eq. 17 parameter names (``mass``, ``iyy``, ``chord``,
+    ``dynamic_pressure``, ``area``) to relative perturbations (0.2 = +20 %). A plant that cannot
+    honour one raises :class:`aircraft.errors.FtacError` naming it.
+    """
+
+    name: str
+    dt_s: float
+
+    def reset(self, condition: FlightCondition) -> TrimPoint:
+        """Trim at ``condition``, set the state there with healthy actuators, time to 0.
+
+        Raises :class:`aircraft.trim_point.TrimError` when trim fails.
+        """
+        ...
+
+    def step(self, commands: np.ndarray, faults: FaultState) -> PlantOutput:
+        """Advance one ``dt_s`` with actuator ``commands`` (shape (7,), deg and N) under
+        ``faults``; return the true state at the end of the step."""
+        ...
+
+    def output(self) -> PlantOutput:
+        """The true state now, without stepping."""
+        ...
+
+    def close(self) -> None:
+        """Release resources (a JSBSim instance). Idempotent."""
+        ...
+
+
+PLANTS: Mapping[str, str] = {
+    "reduced": "cosim.reduced_plant:ReducedPlant",
+    "jsbsim": "cosim.jsbsim_plant:JSBSimPlant",
+}
+
+
+def make_plant(name: str, **kwargs) -> Plant:
+    """Build the plant registered as ``name`` (see :data:`PLANTS`)."""
+    try:
+        target = PLANTS[name]
+    except KeyError:
+        known = ", ".join(sorted(PLANTS))
+        raise FtacError(f"unknown plant {name!r} (known: {known})") from None
+    module_name, class_name = target.split(":")
+    cls = getattr(importlib.import_module(module_name), class_name)
+    return cls(**kwargs)

@@ -1,0 +1,158 @@
+"""What a scenario is, as data: the parsed, validated content of a scenario YAML file.
+
+These dataclasses carry no behaviour. ``cosim.scenario_file`` builds them from YAML (and
+validates); ``cosim.faults``, ``cosim.references``, ``cosim.sensors`` and ``cosim.loop`` give
+them behaviour. Units are in the field names; angles in scenario files are in degrees.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from cosim.plant import FlightCondition
+
+__all__ = [
+    "FAULT_TYPES",
+    "REFERENCE_TYPES",
+    "DepartureLimits",
+    "FaultSpec",
+    "PrefilterSpec",
+    "ReferenceSegment",
+    "ReferenceSpec",
+    "Scenario",
+    "SensorSpec",
+]
+
+FAULT_TYPES: tuple[str, ...] = (
+    "gain_bias",  # Eq. 19: u_F = gain * u + bias, stepped or ramped in from onset
+    "stuck",  # jammed at the position it had at onset
+    "hardover",  # driven to a position limit (direction +1 upper, -1 lower) at its rate limit
+    "float",  # zero effectiveness
+    "runaway",  # moves at rate_per_s from its onset position, whatever the command
+    "engine_loss",  # an engine's thrust goes to zero (engines only)
+)
+REFERENCE_TYPES: tuple[str, ...] = ("step", "ramp", "doublet", "sine")
+
+
+@dataclass(frozen=True)
+class FaultSpec:
+    """One fault on one actuator (an entry of ``faults:`` after expansion of group names).
+
+    ``bias`` and ``rate_per_s`` are in the actuator's unit: deg for surfaces, N for engines.
+    ``shape`` ``ramp`` blends gain and bias in linearly over ``ramp_s``. ``end_s`` clears the
+    fault (``None``: permanent).
+    """
+
+    actuator: str
+    type: str
+    onset_s: float
+    gain: float = 1.0
+    bias: float = 0.0
+    shape: str = "step"
+    ramp_s: float = 0.0
+    direction: int = 1
+    rate_per_s: float = 0.0
+    end_s: float | None = None
+
+
+@dataclass(frozen=True)
+class ReferenceSegment:
+    """One piece of a reference channel, added on top of the trim value.
+
+    ``amplitude`` is in deg (theta) or m/s (airspeed). ``step``: from ``start_s`` on.
+    ``ramp``: linear from 0 to ``amplitude`` over ``duration_s``. ``doublet``: +amplitude for
+    ``duration_s``/2 then -amplitude for ``duration_s``/2. ``sine``: amplitude*sin(2 pi (t -
+    start_s)/period_s) for ``duration_s`` (``None``: to the end).
+    """
+
+    type: str
+    start_s: float
+    amplitude: float
+    duration_s: float | None = None
+    period_s: float | None = None
+
+
+@dataclass(frozen=True)
+class PrefilterSpec:
+    """Second-order command prefilter (unit DC gain); ``natural_frequency_radps <= 0`` = off."""
+
+    natural_frequency_radps: float = 1.5
+    damping: float = 1.0
+
+
+@dataclass(frozen=True)
+class ReferenceSpec:
+    """Pitch-attitude and airspeed commands as offsets from trim, each through the prefilter."""
+
+    theta: tuple[ReferenceSegment, ...] = ()
+    airspeed: tuple[ReferenceSegment, ...] = ()
+    prefilter: PrefilterSpec = field(default_factory=PrefilterSpec)
+
+
+@dataclass(frozen=True)
+class SensorSpec:
+    """White, zero-mean measurement noise: one standard deviation per channel.
+
+    Keys: ``theta_deg``, ``q_degps``, ``airspeed_mps``, ``alpha_deg``, ``altitude_m``
+    (missing = noiseless). Paper Factor 3: variance 0.01, i.e. 0.1 on each channel.
+    """
+
+    noise_std: Mapping[str, float] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class DepartureLimits:
+    """Bounds whose crossing ends a run early as departed (non-finite state always does)."""
+
+    alpha_max_deg: float = 20.0
+    alpha_min_deg: float = -10.0
+    theta_max_abs_deg: float = 45.0
+    phi_max_abs_deg: float = 60.0
+    airspeed_min_mps: float = 110.0
+    airspeed_max_mps: float = 320.0
+    altitude_min_m: float = 100.0
+    altitude_max_m: float = 15000.0
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A complete, validated scenario.
+
+    ``uncertainty`` maps Eq. 17 names (mass, iyy, chord, dynamic_pressure, area) to relative
+    perturbations of the *plant* (0.2 = +20 %); the controllers' nominal model never sees them.
+    ``controller_options`` maps a controller name to keyword options of its constructor.
+    ``source`` is the file it came from (for error messages and provenance).
+    """
+
+    name: str
+    duration_s: float
+    rate_hz: float
+    plant: str
+    controllers: tuple[str, ...]
+    initial: FlightCondition
+    reference: ReferenceSpec = field(default_factory=ReferenceSpec)
+    uncertainty: Mapping[str, float] = field(default_factory=dict)
+    actuator_model: str = "ideal"
+    faults: tuple[FaultSpec, ...] = ()
+    sensors: SensorSpec = field(default_factory=SensorSpec)
+    seed: int = 0
+    description: str = ""
+    controller_options: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    departure: DepartureLimits = field(default_factory=DepartureLimits)
+    source: str = "<memory>"
+
+    @property
+    def dt_s(self) -> float:
+        """Control and logging period in seconds."""
+        return 1.0 / self.rate_hz
+
+    @property
+    def n_steps(self) -> int:
+        """Number of control steps in the run."""
+        return round(self.duration_s * self.rate_hz)
+
+    def with_changes(self, **changes: Any) -> Scenario:
+        """A copy with some fields replaced (``plant="jsbsim"``, ``seed=3``, ...)."""
+        return replace(self, **changes)

@@ -1,0 +1,90 @@
+"""The contract every controller implements.
+
+A controller sees only sensor outputs (:class:`Measurement`), the reference (:class:`Command`)
+and its own nominal design model; it never reads the plant's truth. The loop calls
+:meth:`Controller.reset` once and then :meth:`Controller.step` once per control period.
+
+Controller-space actuator vectors have shape (4,) and are ordered as the reduced model's
+controls: ``[elevator_inner deg, elevator_outer deg, stabilizer deg, thrust N per engine]``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from aircraft.trim_point import TrimPoint
+
+__all__ = ["DIAGNOSTIC_NAMES", "Command", "Controller", "Measurement", "nan_diagnostics"]
+
+# Every controller reports these each step (NaN where one does not apply), so the loop can log
+# all controllers into the same columns.
+DIAGNOSTIC_NAMES: tuple[str, ...] = (
+    "rho1_hat",  # SCFNN estimate of rho_1 (Eq. 27), scaled-error units
+    "rho2_hat",  # SCFNN estimate of rho_2 (Eq. 28), dimensionless, < 1
+    "n_rules_rho1",  # rules in the rho_1 network
+    "n_rules_rho2",  # rules in the rho_2 network
+    "s_q",  # sliding variable, pitch-rate component (scaled)
+    "s_v",  # sliding variable, airspeed component (scaled)
+    "s_norm",  # ||S||
+    "q_cmd_radps",  # pitch-rate demand of the outer pitch loop
+)
+
+
+def nan_diagnostics() -> dict[str, float]:
+    """A diagnostics dict with every entry NaN."""
+    return dict.fromkeys(DIAGNOSTIC_NAMES, float("nan"))
+
+
+@dataclass(slots=True)
+class Measurement:
+    """What the sensors report at ``t_s`` (noisy when the scenario says so).
+
+    ``actuators``: measured actuator positions in controller space, shape (4,):
+    ``[elevator_inner deg, elevator_outer deg, stabilizer deg, mean thrust N per engine]``.
+    """
+
+    t_s: float
+    theta_rad: float
+    q_radps: float
+    airspeed_mps: float
+    alpha_rad: float
+    altitude_m: float
+    actuators: np.ndarray
+
+
+@dataclass(slots=True)
+class Command:
+    """The (prefiltered) reference at one instant, with its time derivatives."""
+
+    theta_rad: float
+    theta_dot_radps: float
+    airspeed_mps: float
+    airspeed_dot_mps2: float
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """A discrete-time controller running every ``dt_s`` seconds.
+
+    Constructed by :func:`ftac.registry.make_controller` with plain keyword parameters only;
+    everything learned while running lives in attributes ending in ``_`` and is rebuilt by
+    :meth:`reset`, so two instances never share state and a reset controller is a new one.
+    """
+
+    name: str
+    dt_s: float
+
+    def reset(self, trim: TrimPoint, t0_s: float = 0.0) -> None:
+        """Forget everything learned; start from ``trim`` (the plant's trimmed condition)."""
+        ...
+
+    def step(self, t_s: float, measurement: Measurement, command: Command) -> np.ndarray:
+        """Return actuator commands, shape (4,), deg and N per engine."""
+        ...
+
+    def diagnostics(self) -> dict[str, float]:
+        """Values of :data:`DIAGNOSTIC_NAMES` after the last step (NaN where not applicable)."""
+        ...
