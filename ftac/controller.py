@@ -63,6 +63,7 @@ class Command:
     theta_dot_radps: float
     airspeed_mps: float
     airspeed_dot_mps2: float
+    theta_ddot_radps2: float = 0.0
 
 
 @runtime_checkable
