@@ -1,17 +1,139 @@
-"""``ftac trim``: trim a plant at a flight condition (placeholder until the model lands)."""
+"""``ftac trim``: trim a plant for straight, steady flight and print the result.
+
+Examples::
+
+    ftac trim --plant reduced --altitude-m 7000 --airspeed-mps 230
+    ftac trim --altitude-m 9000 --airspeed-mps 240 --flight-path-deg 2 --json
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
+import math
 
+from aircraft.atmosphere import ALTITUDE_MAX_M, ALTITUDE_MIN_M
 from aircraft.errors import FtacError
+from aircraft.trim_point import TrimPoint
+from cosim.plant import FlightCondition
+
+__all__ = ["HELP", "add_arguments", "run", "trim_condition"]
 
 HELP = "trim a plant for straight, steady flight"
 
+_PLANTS = ("reduced", "jsbsim")
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("rest", nargs="*")
+    """Options of ``ftac trim``."""
+    parser.add_argument(
+        "--plant", choices=_PLANTS, default="reduced", help="plant to trim (default: reduced)"
+    )
+    parser.add_argument(
+        "--altitude-m", type=float, default=7000.0, help="geopotential altitude, m (default: 7000)"
+    )
+    parser.add_argument(
+        "--airspeed-mps", type=float, default=230.0, help="true airspeed, m/s (default: 230)"
+    )
+    parser.add_argument(
+        "--flight-path-deg",
+        type=float,
+        default=0.0,
+        help="flight-path angle, deg, positive climbing (default: 0)",
+    )
+    parser.add_argument(
+        "--elevator-deg",
+        type=float,
+        default=0.0,
+        help="deflection both elevators are held at, deg (default: 0)",
+    )
+    parser.add_argument(
+        "--json", action="store_true", help="print one JSON object instead of a table"
+    )
+
+
+def _check_arguments(args: argparse.Namespace) -> None:
+    for option, value in (
+        ("--altitude-m", args.altitude_m),
+        ("--airspeed-mps", args.airspeed_mps),
+        ("--flight-path-deg", args.flight_path_deg),
+        ("--elevator-deg", args.elevator_deg),
+    ):
+        if not math.isfinite(value):
+            raise FtacError(f"{option} {value}: must be a finite number")
+    if args.airspeed_mps <= 0.0:
+        raise FtacError(f"--airspeed-mps {args.airspeed_mps:g}: must be positive (m/s)")
+    if not (ALTITUDE_MIN_M <= args.altitude_m <= ALTITUDE_MAX_M):
+        raise FtacError(
+            f"--altitude-m {args.altitude_m:g}: outside the atmosphere's range "
+            f"[{ALTITUDE_MIN_M:g}, {ALTITUDE_MAX_M:g}] m"
+        )
+
+
+def trim_condition(plant: str, condition: FlightCondition) -> TrimPoint:
+    """Trim the plant named ``plant`` (``reduced`` or ``jsbsim``) at ``condition``.
+
+    The reduced plant is trimmed with the nominal parameters.
+
+    Raises
+    ------
+    FtacError
+        For an unknown plant, a plant that is not available, or a failed trim.
+    """
+    if plant == "reduced":
+        from aircraft.b747_params import B747Params
+        from aircraft.trim import trim_reduced
+
+        return trim_reduced(
+            B747Params(),
+            condition.altitude_m,
+            condition.airspeed_mps,
+            flight_path_rad=condition.flight_path_rad,
+            elevator_deg=condition.elevator_deg,
+        )
+    if plant == "jsbsim":
+        try:
+            from cosim.jsbsim_plant import trim_jsbsim
+        except ImportError as exc:
+            raise FtacError(f"jsbsim plant not available ({exc})") from None
+        return trim_jsbsim(condition)
+    raise FtacError(f"--plant {plant!r}: unknown plant (known: {', '.join(_PLANTS)})")
+
+
+def _table(trim: TrimPoint) -> str:
+    rows = [
+        ("angle of attack", f"{math.degrees(trim.alpha_rad):.3f}", "deg"),
+        ("pitch angle", f"{math.degrees(trim.theta_rad):.3f}", "deg"),
+        ("inner elevator", f"{trim.elevator_inner_deg:.3f}", "deg"),
+        ("outer elevator", f"{trim.elevator_outer_deg:.3f}", "deg"),
+        ("stabilizer", f"{trim.stabilizer_deg:.3f}", "deg"),
+        ("thrust per engine", f"{trim.thrust_n_per_engine:,.0f}", "N"),
+        ("converged", "yes" if trim.converged else "no", ""),
+        ("trim residual", f"{trim.residual:.1e}", ""),
+    ]
+    head = (
+        f"Trim of the {trim.plant} plant at {trim.altitude_m:g} m, {trim.airspeed_mps:g} m/s, "
+        f"flight path {math.degrees(trim.flight_path_rad):g} deg"
+    )
+    width = max(len(r[1]) for r in rows)
+    lines = [head] + [
+        f"  {name:<18} {value:>{width}} {unit}".rstrip() for name, value, unit in rows
+    ]
+    return "\n".join(lines)
 
 
 def run(args: argparse.Namespace) -> int:
-    raise FtacError("'trim' is not implemented yet")
+    """Trim and print a table, or one JSON object with ``--json``. Returns the exit status."""
+    _check_arguments(args)
+    condition = FlightCondition(
+        altitude_m=args.altitude_m,
+        airspeed_mps=args.airspeed_mps,
+        flight_path_rad=math.radians(args.flight_path_deg),
+        elevator_deg=args.elevator_deg,
+    )
+    trim = trim_condition(args.plant, condition)
+    if args.json:
+        print(json.dumps(trim.to_json_dict()))
+    else:
+        print(_table(trim))
+    return 0
