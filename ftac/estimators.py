@@ -1,0 +1,303 @@
+"""The four bound estimators of the paper's comparison, and the registry factories.
+
+All four feed the same :class:`ftac.smc.SlidingModeController` with the same gains; they differ
+only in how ``rho1_hat`` and ``rho2_hat`` are obtained (Section V):
+
+=================  =========================================================================
+``scfnn``          rules created and removed; weights, centres and widths adapt (the paper)
+``self_learning``  rules created and removed; weights adapt; centres and widths fixed
+``fls``            a fixed grid of rules; only weights adapt
+``fixed_smc``      constant ``rho1_hat``, ``rho2_hat`` (no adaptation)
+=================  =========================================================================
+
+Each factory is called as ``factory(dt_s=..., **options)``. Options of the SMC core:
+``params, mu, eta, r, boundary_layer, dead_zone, k_theta_per_s, q_scale_degps,
+airspeed_scale_mps, anti_windup`` (see :class:`ftac.smc.SlidingModeController`). Network
+options take a ``rho1_`` or ``rho2_`` prefix and name an :class:`ftac.scfnn.SCFNN` parameter
+(``rho1_weight_rate``, ``rho2_max_rules``, ...); ``removal_window_s`` (seconds, both networks)
+replaces ``removal_window_steps``. The FLS grid: ``grid_points`` per input over
+``[-grid_half_span, grid_half_span]`` (scaled error units), widths equal to the grid spacing.
+``fixed_smc`` takes ``rho1_hat`` and ``rho2_hat``. An unknown option raises :class:`FtacError`.
+
+Defaults and why (scaled units: q in deg/s, V in m/s; ``z = y = e_s``):
+
+* ``width_init = 0.5``: half a deg/s (or m/s) of tracking error per rule, so a handful of rules
+  cover the errors a fault produces; ``generation_firing = 0.25`` (a new rule when the input is
+  more than ``sqrt(ln 4) = 1.18`` widths from every rule), ``removal_firing = 0.01`` held for
+  ``removal_window_s = 5`` s, ``max_rules = 10``.
+* rho_1 (scaled acceleration): ``weight_bound = 60``, so ``rho1_hat`` can cover the tens of
+  deg/s^2 of pitch acceleration a jammed elevator produces; ``weight_rate = 20`` per s at full
+  firing; centres in ``[-5, 5]``, widths in ``[0.1, 3]``.
+* rho_2 (dimensionless, < 1): ``weight_bound = output_max = 0.9``; its drive
+  ``rho1 + (1 + rho2)||F|| + eta`` is already of order 10, hence ``weight_rate = 0.05``.
+* centre and width rates 1 (SCFNN only).
+* FLS: a 5 x 5 grid over ``[-5, 5]^2``, the same box as the SCFNN centre bounds, widths 2.5.
+* ``fixed_smc``: ``rho1_hat = 0``, ``rho2_hat = 0``: the plain unit-vector law with gain
+  ``eta``, the baseline the adaptive estimators improve on.
+
+These numbers were chosen by reasoning about magnitudes and checked on the fault-free nominal
+model; they are the same for every estimator. On the paper's Scenario I (reduced plant, all
+Eq. 17 factors +20 %, Factor 2 faults at 7 s, ideal actuators, 30 s, 100 Hz) they gave
+e_theta = 0.080 (scfnn), 0.098 (self_learning), 0.099 (fls) and 1.64 deg (fixed_smc).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from aircraft.errors import FtacError
+from ftac.scfnn import SCFNN, grid_centres
+from ftac.smc import SlidingModeController
+
+__all__ = [
+    "FixedBounds",
+    "NetworkBounds",
+    "make_fixed_smc",
+    "make_fls_smc",
+    "make_scfnn_smc",
+    "make_self_learning_smc",
+]
+
+_SMC_OPTIONS = (
+    "params",
+    "mu",
+    "eta",
+    "r",
+    "boundary_layer",
+    "dead_zone",
+    "k_theta_per_s",
+    "q_scale_degps",
+    "airspeed_scale_mps",
+    "anti_windup",
+    "sample_layer",
+)
+_NETWORK_FIELDS = (
+    "width_init",
+    "generation_firing",
+    "removal_firing",
+    "max_rules",
+    "weight_rate",
+    "centre_rate",
+    "width_rate",
+    "weight_bound",
+    "centre_bounds",
+    "width_bounds",
+    "output_max",
+)
+_COMMON_NETWORK = {
+    "width_init": 0.5,
+    "generation_firing": 0.25,
+    "removal_firing": 0.01,
+    "max_rules": 10,
+    "centre_rate": 1.0,
+    "width_rate": 1.0,
+    "centre_bounds": (-5.0, 5.0),
+    "width_bounds": (0.1, 3.0),
+}
+_RHO1_DEFAULTS = {**_COMMON_NETWORK, "weight_rate": 20.0, "weight_bound": 60.0}
+_RHO2_DEFAULTS = {
+    **_COMMON_NETWORK,
+    "weight_rate": 0.05,
+    "weight_bound": 0.9,
+    "output_max": 0.9,
+}
+_REMOVAL_WINDOW_S = 5.0
+_FLS_GRID_POINTS = 5
+_FLS_GRID_HALF_SPAN = 5.0
+
+
+class NetworkBounds:
+    """``rho1_hat``, ``rho2_hat`` from two fuzzy networks on ``z = y = e_s``.
+
+    Parameters
+    ----------
+    name : str
+        Estimator name.
+    rho1, rho2 : SCFNN
+        The two networks (configured, not yet reset).
+    """
+
+    def __init__(self, name: str, rho1: SCFNN, rho2: SCFNN) -> None:
+        self.name = name
+        self.rho1 = rho1
+        self.rho2 = rho2
+
+    def reset(self, dt_s: float) -> None:
+        """Reset both networks."""
+        self.rho1.reset()
+        self.rho2.reset()
+        self._z = np.zeros(2)
+        self._rho1 = 0.0
+        self._rho2 = 0.0
+
+    def estimate(self, e0: float, e1: float) -> tuple[float, float]:
+        """``(rho1_hat, rho2_hat)`` at scaled error ``(e0, e1)``."""
+        z = self._z
+        z[0] = e0
+        z[1] = e1
+        self._rho1 = self.rho1.estimate(z)
+        self._rho2 = self.rho2.estimate(z)
+        return self._rho1, self._rho2
+
+    def adapt(self, active: bool, f_norm: float, eta: float, dt_s: float) -> None:
+        """Eqs. 53-58: drive 1 for rho_1, ``rho1 + (1 + rho2)||F|| + eta`` for rho_2."""
+        if not active:
+            return
+        self.rho1.adapt(1.0, dt_s)
+        self.rho2.adapt(self._rho1 + (1.0 + self._rho2) * f_norm + eta, dt_s)
+
+    def n_rules(self) -> tuple[int, int]:
+        """Rules in each network."""
+        return self.rho1.n_rules_, self.rho2.n_rules_
+
+
+class FixedBounds:
+    """Constant ``rho1_hat`` (scaled acceleration) and ``rho2_hat`` (in [0, 1))."""
+
+    def __init__(self, rho1_hat: float = 0.0, rho2_hat: float = 0.0) -> None:
+        if not (math.isfinite(rho1_hat) and rho1_hat >= 0.0):
+            raise FtacError(f"controller fixed_smc: option rho1_hat must be >= 0, got {rho1_hat!r}")
+        if not 0.0 <= rho2_hat < 1.0:
+            raise FtacError(
+                f"controller fixed_smc: option rho2_hat must be in [0, 1), got {rho2_hat!r}"
+            )
+        self.name = "fixed"
+        self.rho1_hat = float(rho1_hat)
+        self.rho2_hat = float(rho2_hat)
+
+    def reset(self, dt_s: float) -> None:
+        """Nothing to forget."""
+
+    def estimate(self, e0: float, e1: float) -> tuple[float, float]:
+        return self.rho1_hat, self.rho2_hat
+
+    def adapt(self, active: bool, f_norm: float, eta: float, dt_s: float) -> None:
+        """No adaptation."""
+
+    def n_rules(self) -> tuple[int, int]:
+        return 0, 0
+
+
+# -- factories --------------------------------------------------------------------------------
+def _split(
+    name: str, options: Mapping[str, Any], extra: tuple[str, ...], networks: bool = True
+) -> tuple[dict[str, Any], dict[str, dict[str, Any]], dict[str, Any]]:
+    """Sort options into SMC core, per-network (``rho1``/``rho2``) and estimator-specific."""
+    smc: dict[str, Any] = {}
+    nets: dict[str, dict[str, Any]] = {"rho1": {}, "rho2": {}}
+    own: dict[str, Any] = {}
+    for key, value in options.items():
+        if key in _SMC_OPTIONS:
+            smc[key] = value
+        elif key in extra:
+            own[key] = value
+        elif key[:5] in ("rho1_", "rho2_") and key[5:] in _NETWORK_FIELDS and networks:
+            nets[key[:4]][key[5:]] = value
+        else:
+            raise FtacError(f"controller {name}: unknown option {key!r}")
+    return smc, nets, own
+
+
+def _window_steps(name: str, window_s: Any, dt_s: float) -> int:
+    try:
+        window_s = float(window_s)
+    except (TypeError, ValueError):
+        raise FtacError(f"controller {name}: option removal_window_s must be a number") from None
+    if not window_s > 0.0:
+        raise FtacError(f"controller {name}: option removal_window_s must be > 0, got {window_s!r}")
+    return max(1, round(window_s / dt_s))
+
+
+def _networks(
+    name: str,
+    dt_s: float,
+    nets: dict[str, dict[str, Any]],
+    own: dict[str, Any],
+    **structure: Any,
+) -> NetworkBounds:
+    window = _window_steps(name, own.get("removal_window_s", _REMOVAL_WINDOW_S), dt_s)
+    built = []
+    for key, defaults in (("rho1", _RHO1_DEFAULTS), ("rho2", _RHO2_DEFAULTS)):
+        kwargs = {**defaults, **nets[key], **structure, "removal_window_steps": window}
+        try:
+            built.append(SCFNN(2, **kwargs))
+        except FtacError as exc:
+            raise FtacError(f"controller {name}: {key} network: {exc}") from None
+        except (TypeError, ValueError) as exc:
+            raise FtacError(f"controller {name}: {key} network: bad option ({exc})") from None
+    return NetworkBounds(name, built[0], built[1])
+
+
+def _controller(
+    name: str, dt_s: float, estimator: Any, smc: dict[str, Any]
+) -> SlidingModeController:
+    try:
+        return SlidingModeController(dt_s, estimator, name=name, **smc)
+    except (TypeError, ValueError) as exc:
+        raise FtacError(f"controller {name}: bad option ({exc})") from None
+
+
+def make_scfnn_smc(*, dt_s: float, **options: Any) -> SlidingModeController:
+    """SMC with SCFNN estimators: rules, weights, centres and widths all adapt (the paper)."""
+    name = "scfnn"
+    smc, nets, own = _split(name, options, ("removal_window_s",))
+    est = _networks(name, dt_s, nets, own, self_construct=True)
+    return _controller(name, dt_s, est, smc)
+
+
+def make_self_learning_smc(*, dt_s: float, **options: Any) -> SlidingModeController:
+    """SMC with self-learning estimators: rules created and removed, weights adapt, centres
+    and widths fixed."""
+    name = "self_learning"
+    smc, nets, own = _split(name, options, ("removal_window_s",))
+    for key in ("centre_rate", "width_rate"):
+        for net in ("rho1", "rho2"):
+            if key in nets[net]:
+                raise FtacError(f"controller {name}: option {net}_{key} does not apply (fixed)")
+    est = _networks(name, dt_s, nets, own, self_construct=True, centre_rate=0.0, width_rate=0.0)
+    return _controller(name, dt_s, est, smc)
+
+
+def make_fls_smc(*, dt_s: float, **options: Any) -> SlidingModeController:
+    """SMC with FLS estimators: a fixed grid of rules, only the weights adapt."""
+    name = "fls"
+    smc, nets, own = _split(name, options, ("grid_points", "grid_half_span"))
+    for net in ("rho1", "rho2"):
+        for key in ("centre_rate", "width_rate", "generation_firing", "removal_firing",
+                    "max_rules", "width_init"):  # fmt: skip
+            if key in nets[net]:
+                raise FtacError(
+                    f"controller {name}: option {net}_{key} does not apply (fixed grid)"
+                )
+    points = own.get("grid_points", _FLS_GRID_POINTS)
+    half = own.get("grid_half_span", _FLS_GRID_HALF_SPAN)
+    if not (isinstance(points, int) and points >= 2):
+        raise FtacError(f"controller {name}: option grid_points must be an integer >= 2")
+    if not (isinstance(half, int | float) and half > 0.0):
+        raise FtacError(f"controller {name}: option grid_half_span must be > 0")
+    centres = grid_centres(np.full(2, -half), np.full(2, half), points)
+    spacing = 2.0 * half / (points - 1)
+    structure = {
+        "self_construct": False,
+        "centre_rate": 0.0,
+        "width_rate": 0.0,
+        "initial_centres": centres,
+        "initial_widths": spacing,
+        "width_init": spacing,
+        "max_rules": len(centres),
+        "width_bounds": (min(0.1, spacing), max(3.0, spacing)),
+        "centre_bounds": (min(-5.0, -half), max(5.0, half)),
+    }
+    est = _networks(name, dt_s, nets, own, **structure)
+    return _controller(name, dt_s, est, smc)
+
+
+def make_fixed_smc(*, dt_s: float, **options: Any) -> SlidingModeController:
+    """SMC with constant bound estimates ``rho1_hat`` and ``rho2_hat``."""
+    name = "fixed_smc"
+    smc, _nets, own = _split(name, options, ("rho1_hat", "rho2_hat"), networks=False)
+    return _controller(name, dt_s, FixedBounds(**own), smc)
