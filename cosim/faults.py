@@ -1,0 +1,205 @@
+"""Actuator faults as data: a schedule built from a scenario's :class:`~cosim.scenario.FaultSpec`.
+
+Each control step the loop asks the schedule for the :class:`~cosim.plant.FaultState` of every
+actuator at time ``t_s``; the plant applies it (Eq. 19, ``u_F = gain * u + bias``, or one of the
+override modes). How each fault type maps onto the fault state:
+
+============  ======================================================================
+type          fault state while active
+============  ======================================================================
+gain_bias     gain, bias blended in from (1, 0): at once (``step``) or over ``ramp_s``
+stuck         ``MODE_STUCK``: the actuator holds the position it had at onset
+hardover      ``MODE_HARDOVER_POS`` (direction +1) or ``MODE_HARDOVER_NEG`` (-1)
+float         ``MODE_FLOAT``: zero effectiveness
+runaway       gain 0, bias = onset position + ``rate_per_s`` * (t - onset), clipped to the
+              actuator's position range (a runaway stops at its mechanical stop)
+engine_loss   gain 0, bias 0 (no thrust)
+============  ======================================================================
+
+A fault is active for ``onset_s <= t < end_s`` (``end_s`` None: to the end of the run). When two
+faults on one actuator are active at once, the one with the later onset wins (ties: the later
+entry of the list).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from aircraft.actuator_limits import ACTUATOR_LIMITS
+from aircraft.errors import FtacError
+from cosim.plant import (
+    ACTUATOR_NAMES,
+    ENGINES,
+    MODE_FLOAT,
+    MODE_HARDOVER_NEG,
+    MODE_HARDOVER_POS,
+    MODE_NORMAL,
+    MODE_STUCK,
+    N_ACTUATORS,
+    FaultState,
+)
+from cosim.scenario import FAULT_TYPES, FaultSpec
+
+__all__ = ["FaultSchedule"]
+
+_ENGINE_NAMES = ACTUATOR_NAMES[ENGINES]
+# Fault types whose fault state changes continuously while active (recomputed every step).
+_TIME_VARYING = ("runaway",)
+
+
+class FaultSchedule:
+    """The fault state of every actuator as a function of time.
+
+    Parameters
+    ----------
+    faults : sequence of FaultSpec
+        The scenario's faults, one actuator each (group names already expanded).
+    source : str
+        Where the faults came from, for error messages (a scenario file name).
+
+    Raises
+    ------
+    FtacError
+        On an unknown actuator or fault type, or an ``engine_loss`` on a surface.
+
+    Notes
+    -----
+    The schedule captures actuator positions at the onset of ``runaway`` faults, so it carries
+    state within one run; :meth:`reset` clears it. The :class:`FaultState` returned by
+    :meth:`state` is reused from call to call (its arrays are overwritten in place): copy it to
+    keep it. :attr:`version` increases whenever that state is recomputed, so a caller can tell
+    that it is unchanged since an earlier call when the version is the same.
+    """
+
+    def __init__(self, faults: Sequence[FaultSpec], source: str = "<memory>") -> None:
+        for i, spec in enumerate(faults):
+            where = f"{source}: faults[{i}]"
+            if spec.actuator not in ACTUATOR_NAMES:
+                raise FtacError(
+                    f"{where}.actuator: unknown actuator {spec.actuator!r} "
+                    f"(known: {', '.join(ACTUATOR_NAMES)})"
+                )
+            if spec.type not in FAULT_TYPES:
+                raise FtacError(
+                    f"{where}.type: unknown fault type {spec.type!r} "
+                    f"(known: {', '.join(FAULT_TYPES)})"
+                )
+            if spec.type == "engine_loss" and spec.actuator not in _ENGINE_NAMES:
+                raise FtacError(f"{where}.type: engine_loss applies to engines only")
+            if spec.shape not in ("step", "ramp"):
+                raise FtacError(f"{where}.shape: must be 'step' or 'ramp', got {spec.shape!r}")
+            if spec.end_s is not None and spec.end_s <= spec.onset_s:
+                raise FtacError(f"{where}.end_s: must be after onset_s")
+        # Stable sort by onset: the latest-starting active fault on an actuator is applied last.
+        order = sorted(range(len(faults)), key=lambda i: faults[i].onset_s)
+        self.faults: tuple[FaultSpec, ...] = tuple(faults[i] for i in order)
+        self._index = tuple(ACTUATOR_NAMES.index(f.actuator) for f in self.faults)
+        self._pos_min = np.array([ACTUATOR_LIMITS[a].position_min for a in ACTUATOR_NAMES])
+        self._pos_max = np.array([ACTUATOR_LIMITS[a].position_max for a in ACTUATOR_NAMES])
+        self._events = self._event_times()
+        self.reset()
+
+    @property
+    def first_onset_s(self) -> float | None:
+        """Onset of the earliest fault in seconds, or None without faults."""
+        return self.faults[0].onset_s if self.faults else None
+
+    def reset(self) -> None:
+        """Forget positions captured at fault onsets (start of a new run)."""
+        self._state = FaultState.healthy()
+        self.version = 0
+        self._onset_position: dict[int, float] = {}
+        self._valid_until_s = -math.inf  # cached state holds for t < this
+        self._valid_from_s = math.inf
+
+    def _event_times(self) -> np.ndarray:
+        """Times at which the fault state changes discontinuously or starts/stops ramping."""
+        times = []
+        for f in self.faults:
+            times.append(f.onset_s)
+            if f.shape == "ramp" and f.ramp_s > 0.0:
+                times.append(f.onset_s + f.ramp_s)
+            if f.end_s is not None:
+                times.append(f.end_s)
+        return np.array(sorted(set(times)), dtype=float)
+
+    def _is_static(self, t_s: float) -> bool:
+        """True when no active fault changes with time at ``t_s``."""
+        for f in self.faults:
+            if f.onset_s <= t_s and (f.end_s is None or t_s < f.end_s):
+                if f.type in _TIME_VARYING:
+                    return False
+                if f.shape == "ramp" and t_s < f.onset_s + f.ramp_s:
+                    return False
+        return True
+
+    def state(self, t_s: float, positions: np.ndarray) -> FaultState:
+        """The fault state to apply from ``t_s`` over the next step.
+
+        Parameters
+        ----------
+        t_s : float
+            Time of the step's start, s.
+        positions : numpy.ndarray, shape (7,)
+            Actuator positions now (deg, N), indexed by ``ACTUATOR_NAMES``; read at the onset of
+            a ``runaway`` fault.
+
+        Returns
+        -------
+        FaultState
+            Gain, bias (deg or N) and mode arrays of shape (7,); reused between calls.
+        """
+        if self._valid_from_s <= t_s < self._valid_until_s:
+            return self._state
+        gain, bias, mode = self._state.gain, self._state.bias, self._state.mode
+        self.version += 1
+        gain.fill(1.0)
+        bias.fill(0.0)
+        mode.fill(MODE_NORMAL)
+        for f, a in zip(self.faults, self._index, strict=True):
+            if t_s < f.onset_s:
+                continue
+            if f.end_s is not None and t_s >= f.end_s:
+                self._onset_position.pop(id(f), None)
+                continue
+            gain[a], bias[a], mode[a] = 1.0, 0.0, MODE_NORMAL
+            kind = f.type
+            if kind == "gain_bias":
+                blend = 1.0
+                if f.shape == "ramp" and f.ramp_s > 0.0:
+                    blend = min(1.0, (t_s - f.onset_s) / f.ramp_s)
+                gain[a] = 1.0 + (f.gain - 1.0) * blend
+                bias[a] = f.bias * blend
+            elif kind == "stuck":
+                mode[a] = MODE_STUCK
+            elif kind == "hardover":
+                mode[a] = MODE_HARDOVER_POS if f.direction >= 0 else MODE_HARDOVER_NEG
+            elif kind == "float":
+                mode[a] = MODE_FLOAT
+            elif kind == "runaway":
+                start = self._onset_position.setdefault(id(f), float(positions[a]))
+                moved = start + f.rate_per_s * (t_s - f.onset_s)
+                gain[a] = 0.0
+                bias[a] = min(max(moved, self._pos_min[a]), self._pos_max[a])
+            elif kind == "engine_loss":
+                gain[a] = 0.0
+                bias[a] = 0.0
+        if self._is_static(t_s):
+            # Constant until the next event: later calls in this interval return the cache.
+            later = self._events[self._events > t_s]
+            self._valid_from_s = t_s
+            self._valid_until_s = float(later[0]) if later.size else math.inf
+        else:
+            self._valid_from_s, self._valid_until_s = math.inf, -math.inf
+        return self._state
+
+    def active_mask(self, t_s: float) -> np.ndarray:
+        """Boolean (7,): actuators with a fault active at ``t_s``."""
+        mask = np.zeros(N_ACTUATORS, dtype=bool)
+        for f, a in zip(self.faults, self._index, strict=True):
+            if f.onset_s <= t_s and (f.end_s is None or t_s < f.end_s):
+                mask[a] = True
+        return mask

@@ -1,0 +1,273 @@
+"""The fixed-rate co-simulation loop: one scenario, one controller, one plant.
+
+Each control step ``k`` (``t = k * dt``): the sensors measure the plant's true state, the
+controller turns the measurement and the prefiltered command into controller-space actuator
+commands (4,), these are expanded to the seven actuators, the fault schedule gives the fault
+state, and the plant advances one step. After the step the state is checked for departure; a
+departed run stops there and says when and why (it is a result, not an error).
+
+All randomness of a run comes from its seed through :class:`numpy.random.SeedSequence`
+(sensor noise has its own child stream), so the same scenario and seed give identical numbers.
+"""
+
+from __future__ import annotations
+
+import math
+import operator
+import sys
+import time
+
+import numpy as np
+
+from aircraft.errors import FtacError
+from cosim.actuators import expand_controller_commands
+from cosim.departure import DepartureMonitor
+from cosim.faults import FaultSchedule
+from cosim.metrics import compute_metrics
+from cosim.plant import N_ACTUATORS, FlightCondition, Plant, make_plant
+from cosim.references import build_reference
+from cosim.results import (
+    MEASURED_COLUMNS,
+    REFERENCE_COLUMNS,
+    TRUTH_COLUMNS,
+    RunResult,
+    column_names,
+)
+from cosim.scenario import Scenario
+from cosim.sensors import Sensors
+from ftac.controller import DIAGNOSTIC_NAMES, Command, Controller
+from ftac.registry import make_controller
+
+__all__ = ["SENSOR_STREAM", "run_loop", "simulate"]
+
+SENSOR_STREAM = 0  # index of the sensor-noise child of the run's SeedSequence
+_N_STREAMS = 2  # stream 1 is reserved for random parameter draws
+_DEG = 180.0 / math.pi
+
+
+def _progress_bar(total: int, enabled: bool, label: str):
+    """A tqdm bar on stderr when asked for and stderr is a terminal, else None."""
+    if not enabled or not sys.stderr.isatty():
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=label, unit="step", file=sys.stderr, leave=False)
+
+
+def simulate(
+    scenario: Scenario,
+    controller: str | Controller,
+    *,
+    plant: str | None = None,
+    seed: int | None = None,
+    progress: bool = False,
+) -> RunResult:
+    """Run ``scenario`` with one controller.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        What to run.
+    controller : str or Controller
+        A name in :data:`ftac.registry.CONTROLLERS` (built with ``dt_s`` and the scenario's
+        ``controller_options`` for it), or an already built controller (its ``name`` is used).
+    plant : str, optional
+        Overrides ``scenario.plant`` (a name in :data:`cosim.plant.PLANTS`).
+    seed : int, optional
+        Overrides ``scenario.seed``.
+    progress : bool
+        Show a progress bar on stderr (only when it is a terminal).
+
+    Returns
+    -------
+    RunResult
+        Time series, metrics and departure record.
+
+    Raises
+    ------
+    FtacError
+        Bad scenario content or unknown names; :class:`aircraft.trim_point.TrimError` when the
+        plant cannot trim. A departure is not raised: it is recorded in the result.
+    """
+    plant_name = scenario.plant if plant is None else plant
+    run_seed = scenario.seed if seed is None else int(seed)
+    scenario = scenario.with_changes(plant=plant_name, seed=run_seed)
+    if isinstance(controller, str):
+        options = dict(scenario.controller_options.get(controller, {}))
+        ctrl = make_controller(controller, dt_s=scenario.dt_s, **options)
+        ctrl_name = controller
+    else:
+        ctrl = controller
+        ctrl_name = str(getattr(controller, "name", type(controller).__name__))
+    the_plant = make_plant(
+        plant_name,
+        dt_s=scenario.dt_s,
+        actuator_model=scenario.actuator_model,
+        uncertainty=dict(scenario.uncertainty),
+    )
+    try:
+        return run_loop(scenario, ctrl, the_plant, ctrl_name, progress=progress)
+    finally:
+        the_plant.close()
+
+
+def run_loop(
+    scenario: Scenario,
+    controller: Controller,
+    plant: Plant,
+    controller_name: str,
+    *,
+    progress: bool = False,
+) -> RunResult:
+    """The loop itself, on a built controller and plant (``scenario.seed`` seeds the run).
+
+    See :func:`simulate`; this entry point lets a caller supply its own plant instance.
+    """
+    if not scenario.rate_hz > 0.0 or not scenario.duration_s > 0.0:
+        raise FtacError(f"{scenario.source}: duration_s and rate_hz must be positive")
+    dt = scenario.dt_s
+    n = scenario.n_steps
+    if abs(plant.dt_s - dt) > 1e-12 * dt:
+        raise FtacError(f"plant dt_s {plant.dt_s} differs from the scenario's {dt}")
+    streams = np.random.SeedSequence(scenario.seed).spawn(_N_STREAMS)
+    sensors = Sensors(
+        scenario.sensors, np.random.default_rng(streams[SENSOR_STREAM]), scenario.source
+    )
+    schedule = FaultSchedule(scenario.faults, scenario.source)
+    monitor = DepartureMonitor(scenario.departure)
+    condition: FlightCondition = scenario.initial
+    trim = plant.reset(condition)
+    controller.reset(trim, 0.0)
+    ref = build_reference(scenario.reference, trim, dt, n, scenario.source)
+
+    names = column_names()
+    col = {name: j for j, name in enumerate(names)}
+    log = np.full((n, len(names)), np.nan)
+    # Column blocks filled in one slice each step.
+    j_ref = col[REFERENCE_COLUMNS[0]]
+    j_truth = col[TRUTH_COLUMNS[0]]
+    j_meas = col[MEASURED_COLUMNS[0]]
+    j_cmd = col["cmd_elevator_inner"]
+    j_pos = col["pos_elevator_inner"]
+    j_gain = col["fault_gain_elevator_inner"]
+    j_bias = col["fault_bias_elevator_inner"]
+    j_mode = col["fault_mode_elevator_inner"]
+    j_diag = col[DIAGNOSTIC_NAMES[0]]
+    n_diag = len(DIAGNOSTIC_NAMES)
+    # Reference block precomputed for the whole run (the loop does not change it).
+    log[:, 0] = ref.t_s
+    log[:, j_ref] = ref.theta_rad * _DEG
+    log[:, j_ref + 1] = ref.theta_dot_radps * _DEG
+    log[:, j_ref + 2] = ref.airspeed_mps
+
+    theta_c = ref.theta_rad.tolist()
+    theta_dc = ref.theta_dot_radps.tolist()
+    theta_ddc = ref.theta_ddot_radps2.tolist()
+    v_c = ref.airspeed_mps.tolist()
+    v_dc = ref.airspeed_dot_mps2.tolist()
+    u7 = np.empty(N_ACTUATORS)
+    out = plant.output()
+    departure_reason: str | None = None
+    departure_time: float | None = None
+    n_logged = n
+    # Fault state rows are written only where it changes: (first row, gain, bias, mode).
+    fault_changes: list[tuple[int, np.ndarray, np.ndarray, np.ndarray]] = []
+    fault_version = -1
+    bar = _progress_bar(n, progress, f"{scenario.name}/{controller_name}")
+    bar_every = max(1, n // 200)
+    started = time.perf_counter()
+    # Local names for the hot loop (attribute lookups cost as much as the arithmetic).
+    measure = sensors.measure
+    fault_state = schedule.state
+    step_ctrl = controller.step
+    diagnostics = controller.diagnostics
+    get_diag = operator.itemgetter(*DIAGNOSTIC_NAMES)
+    step_plant = plant.step
+    check = monitor.check
+    isfinite = math.isfinite
+    j_state_end = j_meas + len(MEASURED_COLUMNS)
+    j_cmd_end = j_cmd + N_ACTUATORS
+    j_pos_end = j_pos + N_ACTUATORS
+    j_diag_end = j_diag + n_diag
+    for k in range(n):
+        t = k * dt
+        meas = measure(out)
+        u4 = step_ctrl(t, meas, Command(theta_c[k], theta_dc[k], v_c[k], v_dc[k], theta_ddc[k]))
+        expand_controller_commands(u4, u7)
+        faults = fault_state(t, out.actuator_positions)
+        if schedule.version != fault_version:
+            fault_version = schedule.version
+            fault_changes.append((k, faults.gain.copy(), faults.bias.copy(), faults.mode.copy()))
+        row = log[k]
+        row[j_truth:j_state_end] = (
+            out.theta_rad * _DEG,
+            out.q_radps * _DEG,
+            out.airspeed_mps,
+            out.alpha_rad * _DEG,
+            out.altitude_m,
+            out.phi_rad * _DEG,
+            out.beta_rad * _DEG,
+            meas.theta_rad * _DEG,
+            meas.q_radps * _DEG,
+            meas.airspeed_mps,
+            meas.alpha_rad * _DEG,
+            meas.altitude_m,
+        )
+        row[j_cmd:j_cmd_end] = u7
+        diag = diagnostics()
+        try:
+            row[j_diag:j_diag_end] = get_diag(diag)
+        except KeyError:  # a controller that reports only some diagnostics
+            row[j_diag:j_diag_end] = [diag.get(d, math.nan) for d in DIAGNOSTIC_NAMES]
+        if not (isfinite(u4[0]) and isfinite(u4[1]) and isfinite(u4[2]) and isfinite(u4[3])):
+            departure_reason = "non-finite controller command"
+            departure_time = t
+            n_logged = k + 1
+            break
+        out = step_plant(u7, faults)
+        row[j_pos:j_pos_end] = out.actuator_positions
+        reason = check(out)
+        if reason is not None:
+            departure_reason = reason
+            departure_time = out.t_s
+            n_logged = k + 1
+            break
+        if bar is not None and k % bar_every == 0:
+            bar.update(min(bar_every, n - bar.n))
+    wall = time.perf_counter() - started
+    if bar is not None:
+        bar.close()
+
+    log = log[:n_logged]
+    for i, (k0, gain, bias, mode) in enumerate(fault_changes):
+        k1 = fault_changes[i + 1][0] if i + 1 < len(fault_changes) else n_logged
+        log[k0:k1, j_gain : j_gain + N_ACTUATORS] = gain
+        log[k0:k1, j_bias : j_bias + N_ACTUATORS] = bias
+        log[k0:k1, j_mode : j_mode + N_ACTUATORS] = mode
+    columns = {name: np.ascontiguousarray(log[:, j]) for name, j in col.items()}
+    for a_col in names[j_mode : j_mode + N_ACTUATORS]:
+        columns[a_col] = columns[a_col].astype(np.int64)
+    departed = departure_reason is not None
+    metrics = compute_metrics(
+        columns,
+        scenario,
+        trim=trim,
+        controller=controller_name,
+        plant=plant.name,
+        seed=scenario.seed,
+        departure_reason=departure_reason,
+        departure_time_s=departure_time,
+    )
+    return RunResult(
+        scenario=scenario,
+        controller=controller_name,
+        plant=plant.name,
+        seed=scenario.seed,
+        trim=trim,
+        columns=columns,
+        metrics=metrics,
+        departed=departed,
+        departure_reason=departure_reason,
+        departure_time_s=departure_time,
+        wall_time_s=wall,
+    )

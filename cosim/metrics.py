@@ -1,0 +1,298 @@
+"""Performance metrics of one run, computed from its logged time series (SPEC section 9).
+
+Every metric is computed from the columns alone (plus the scenario for the step and fault
+times), so it means the same on every plant. Definitions:
+
+``e_theta_deg``, ``e_v_mps``
+    Eq. 71: RMS over the whole logged run of truth minus (prefiltered) command, deg and m/s;
+    the integral is the rectangle rule on the uniform control grid.
+``settling_time_s``, ``overshoot_pct``
+    Of the first pitch ``step`` segment (amplitude A at ``start_s``), over the window from the
+    step to the next pitch-reference change, the first fault onset after the step, or the end
+    of the run, whichever comes first. Target: trim theta + A. Settling time: from the step
+    until theta enters and stays inside +-2 % of |A| about the target for the rest of the
+    window (None if it is outside at the window's end). Overshoot: the largest excursion past
+    the target in the step's direction, in % of |A| (0 if none).
+``peak_theta_error_after_fault_deg``, ``recovery_time_s``
+    From the first fault onset on: the largest |theta - theta_cmd|, and the time from onset
+    until |theta - theta_cmd| is within 0.1 deg and stays there to the end of the run (0 if it
+    never leaves the band; None if it is outside at the end or the run departed).
+``control_effort``
+    Mean over the run of the sum, over the four controller-space actuators (two elevators,
+    stabilizer, mean engine thrust), of the squared command deviation from trim divided by the
+    actuator's full range (:mod:`aircraft.actuator_limits`): dimensionless; 1 would mean being a
+    full range away from trim on one actuator all the time.
+``chattering_<a>_per_s``
+    Total variation of the command per second of run, for ``elevator_inner``,
+    ``elevator_outer``, ``stabilizer`` (deg/s) and ``thrust`` (mean engine command, N/s).
+``time_at_position_limit_pct``, ``time_at_rate_limit_pct``
+    Percentage of logged steps in which at least one actuator not overridden by a fault (mode
+    normal and gain > 0) sits at a position limit (within 1e-6 of the range), or moved at its
+    rate limit (step change >= 99.9 % of ``rate_max * dt``). With the ideal actuator model
+    positions can pass the limits; such steps count as at the limit.
+``max_rules_rho1``, ``max_rules_rho2``, ``final_rules_rho1``, ``final_rules_rho2``
+    From the diagnostics columns; None for controllers without rule bases.
+
+Non-applicable or non-finite values are None, so the dict serialises to JSON as it is.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+
+from aircraft.actuator_limits import ACTUATOR_LIMITS
+from aircraft.trim_point import TrimPoint
+from cosim.plant import ACTUATOR_NAMES, MODE_NORMAL
+from cosim.scenario import Scenario
+
+__all__ = [
+    "CHATTER_CHANNELS",
+    "METRIC_KEYS",
+    "RECOVERY_BAND_DEG",
+    "SETTLING_BAND",
+    "compute_metrics",
+    "overshoot_pct",
+    "rms",
+    "settling_time_s",
+]
+
+SETTLING_BAND = 0.02  # fraction of the step amplitude (SPEC section 9)
+RECOVERY_BAND_DEG = 0.1  # |theta error| band after a fault (SPEC section 9)
+CHATTER_CHANNELS: tuple[str, ...] = ("elevator_inner", "elevator_outer", "stabilizer", "thrust")
+_ENGINE_COLUMNS = tuple(f"cmd_{a}" for a in ACTUATOR_NAMES[3:])
+_RATE_FRACTION = 0.999
+
+METRIC_KEYS: tuple[str, ...] = (
+    "controller",
+    "plant",
+    "seed",
+    "scenario",
+    "e_theta_deg",
+    "e_v_mps",
+    "settling_time_s",
+    "overshoot_pct",
+    "peak_theta_error_after_fault_deg",
+    "recovery_time_s",
+    "control_effort",
+    *(f"chattering_{c}_per_s" for c in CHATTER_CHANNELS),
+    "time_at_position_limit_pct",
+    "time_at_rate_limit_pct",
+    "max_rules_rho1",
+    "max_rules_rho2",
+    "final_rules_rho1",
+    "final_rules_rho2",
+    "departed",
+    "departure_reason",
+    "departure_time_s",
+)
+
+
+def _float_or_none(x: float) -> float | None:
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def rms(error: np.ndarray) -> float | None:
+    """Root mean square of ``error`` (shape (n,)); None when empty or not finite."""
+    if error.size == 0:
+        return None
+    return _float_or_none(math.sqrt(float(np.mean(np.square(error)))))
+
+
+def settling_time_s(
+    t_s: np.ndarray, y: np.ndarray, t_step_s: float, target: float, band: float
+) -> float | None:
+    """Time from ``t_step_s`` until ``y`` enters ``target +- band`` for good.
+
+    Parameters
+    ----------
+    t_s, y : numpy.ndarray, shape (n,)
+        Sample times (s) and the response over the window to judge (samples before
+        ``t_step_s`` are ignored).
+    t_step_s : float
+        When the step was commanded, s.
+    target : float
+        Final value, unit of ``y``.
+    band : float
+        Half-width of the band, unit of ``y`` (> 0).
+
+    Returns
+    -------
+    float or None
+        Seconds; 0 when ``y`` never leaves the band; None when it is outside at the last sample.
+    """
+    after = t_s >= t_step_s - 1e-9
+    t, yy = t_s[after], y[after]
+    if t.size == 0:
+        return None
+    outside = np.flatnonzero(~(np.abs(yy - target) <= band))
+    if outside.size == 0:
+        return 0.0
+    last = outside[-1]
+    if last == t.size - 1:
+        return None
+    return float(t[last + 1] - t_step_s)
+
+
+def overshoot_pct(y: np.ndarray, start: float, target: float) -> float | None:
+    """Largest excursion of ``y`` past ``target`` in the direction of the step from ``start``,
+    in percent of ``|target - start|``; 0 when ``y`` never passes the target."""
+    amplitude = target - start
+    if amplitude == 0.0 or y.size == 0:
+        return None
+    past = (y - target) * math.copysign(1.0, amplitude)
+    return _float_or_none(max(0.0, float(np.max(past))) / abs(amplitude) * 100.0)
+
+
+def _step_window(scenario: Scenario, first_onset: float | None, t_end: float):
+    """The first pitch step segment and the end of the window its response is judged over."""
+    segments = scenario.reference.theta
+    steps = [s for s in segments if s.type == "step" and s.amplitude != 0.0]
+    if not steps:
+        return None, t_end
+    step = min(steps, key=lambda s: s.start_s)
+    end = t_end
+    for s in segments:
+        if s is not step and s.start_s > step.start_s + 1e-9:
+            end = min(end, s.start_s)
+    if step.duration_s is not None:
+        end = min(end, step.start_s + step.duration_s)
+    if first_onset is not None and first_onset > step.start_s:
+        end = min(end, first_onset)
+    return step, end
+
+
+def _limit_pcts(columns: Mapping[str, np.ndarray], dt_s: float) -> tuple[float, float] | None:
+    n = columns["t_s"].size
+    if n == 0:
+        return None
+    at_pos = np.zeros(n, dtype=bool)
+    at_rate = np.zeros(n, dtype=bool)
+    for a in ACTUATOR_NAMES:
+        lim = ACTUATOR_LIMITS[a]
+        pos = columns[f"pos_{a}"]
+        healthy = (columns[f"fault_mode_{a}"] == MODE_NORMAL) & (columns[f"fault_gain_{a}"] > 0.0)
+        tol = 1e-6 * (lim.position_max - lim.position_min)
+        at_pos |= healthy & ((pos <= lim.position_min + tol) | (pos >= lim.position_max - tol))
+        # Step change of row k: pos[k] - pos[k-1] (row 0 from the trim position is unknown).
+        moved = np.zeros(n)
+        moved[1:] = np.abs(np.diff(pos))
+        at_rate |= healthy & (moved >= _RATE_FRACTION * lim.rate_max * dt_s)
+    return 100.0 * float(np.mean(at_pos)), 100.0 * float(np.mean(at_rate))
+
+
+def _rules(column: np.ndarray | None) -> tuple[int | None, int | None]:
+    if column is None or column.size == 0 or not np.any(np.isfinite(column)):
+        return None, None
+    finite = column[np.isfinite(column)]
+    return int(np.max(finite)), int(finite[-1])
+
+
+def compute_metrics(
+    result_columns: Mapping[str, np.ndarray],
+    scenario: Scenario,
+    *,
+    trim: TrimPoint | None = None,
+    controller: str = "",
+    plant: str | None = None,
+    seed: int | None = None,
+    departure_reason: str | None = None,
+    departure_time_s: float | None = None,
+) -> dict[str, float | int | bool | str | None]:
+    """The metrics of one run (keys :data:`METRIC_KEYS`; definitions in the module docstring).
+
+    Parameters
+    ----------
+    result_columns : mapping of str to numpy.ndarray
+        Logged time series, each shape (n,), as in :class:`cosim.results.RunResult`.
+    scenario : Scenario
+        The scenario run (reference segments, faults, rate).
+    trim : TrimPoint, optional
+        The plant's trim; its controls are the origin of ``control_effort`` and its theta the
+        step's start (default: the first logged command and theta command).
+    controller, plant : str
+        Names recorded in the metrics (``plant`` defaults to ``scenario.plant``).
+    seed : int, optional
+        Recorded seed (default ``scenario.seed``).
+    departure_reason, departure_time_s
+        The departure record of the run (None: it did not depart).
+
+    Returns
+    -------
+    dict
+        JSON-serialisable values: float, int, bool, str or None.
+    """
+    c = result_columns
+    t = np.asarray(c["t_s"], dtype=float)
+    n = t.size
+    dt = scenario.dt_s
+    duration = n * dt
+    theta = c["theta_deg"]
+    theta_cmd = c["theta_cmd_deg"]
+    err_theta = theta - theta_cmd
+    m: dict[str, float | int | bool | str | None] = dict.fromkeys(METRIC_KEYS)
+    m["controller"] = controller
+    m["plant"] = scenario.plant if plant is None else plant
+    m["seed"] = int(scenario.seed if seed is None else seed)
+    m["scenario"] = scenario.name
+    m["e_theta_deg"] = rms(err_theta)
+    m["e_v_mps"] = rms(c["airspeed_mps"] - c["airspeed_cmd_mps"])
+
+    onsets = [f.onset_s for f in scenario.faults]
+    first_onset = min(onsets) if onsets else None
+    t_end = float(t[-1]) + dt if n else 0.0
+    step, window_end = _step_window(scenario, first_onset, t_end)
+    if step is not None and n:
+        theta0 = math.degrees(trim.theta_rad) if trim is not None else float(theta_cmd[0])
+        target = theta0 + step.amplitude
+        inside = (t >= step.start_s - 1e-9) & (t < window_end - 1e-9)
+        if np.any(inside):
+            m["settling_time_s"] = settling_time_s(
+                t[inside], theta[inside], step.start_s, target, SETTLING_BAND * abs(step.amplitude)
+            )
+            m["overshoot_pct"] = overshoot_pct(theta[inside], theta0, target)
+
+    if first_onset is not None and n:
+        after = t >= first_onset - 1e-9
+        if np.any(after):
+            m["peak_theta_error_after_fault_deg"] = _float_or_none(np.max(np.abs(err_theta[after])))
+            if departure_reason is None:
+                m["recovery_time_s"] = settling_time_s(
+                    t[after], err_theta[after], first_onset, 0.0, RECOVERY_BAND_DEG
+                )
+
+    if n:
+        if trim is not None:
+            origin = trim.controls
+        else:
+            origin = np.array(
+                [c["cmd_elevator_inner"][0], c["cmd_elevator_outer"][0],
+                 c["cmd_stabilizer"][0], c["cmd_engine_1"][0]]
+            )  # fmt: skip
+        thrust_cmd = np.mean([c[name] for name in _ENGINE_COLUMNS], axis=0)
+        channels = (c["cmd_elevator_inner"], c["cmd_elevator_outer"], c["cmd_stabilizer"],
+                    thrust_cmd)  # fmt: skip
+        ranges = [
+            ACTUATOR_LIMITS[a].position_max - ACTUATOR_LIMITS[a].position_min
+            for a in ("elevator_inner", "elevator_outer", "stabilizer", "engine_1")
+        ]
+        effort = sum(
+            np.square((ch - o) / r) for ch, o, r in zip(channels, origin, ranges, strict=True)
+        )
+        m["control_effort"] = _float_or_none(np.mean(effort))
+        for name, ch in zip(CHATTER_CHANNELS, channels, strict=True):
+            tv = float(np.sum(np.abs(np.diff(ch)))) if n > 1 else 0.0
+            m[f"chattering_{name}_per_s"] = _float_or_none(tv / duration)
+        pcts = _limit_pcts(c, dt)
+        if pcts is not None:
+            m["time_at_position_limit_pct"], m["time_at_rate_limit_pct"] = pcts
+
+    for net in ("rho1", "rho2"):
+        m[f"max_rules_{net}"], m[f"final_rules_{net}"] = _rules(c.get(f"n_rules_{net}"))
+    m["departed"] = departure_reason is not None
+    m["departure_reason"] = departure_reason
+    m["departure_time_s"] = None if departure_time_s is None else float(departure_time_s)
+    return m

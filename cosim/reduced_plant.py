@@ -1,0 +1,185 @@
+"""The paper's reduced longitudinal 747 model as a plant (registered as ``"reduced"``).
+
+The plant owns its own parameters: the nominal :class:`~aircraft.b747_params.B747Params` with
+the scenario's Eq. 17 perturbations applied (Factor 1), so it differs from the controller's
+nominal design model exactly as the paper intends. It trims itself at the requested condition,
+moves its actuators through :class:`~cosim.actuators.ActuatorBank` (fault stage, then the ideal
+or realistic actuator model), and integrates the state with fixed-step classical RK4 at the loop
+rate, the actuator positions held over the step. The model's thrust input is the mean of the
+four engines' thrust (the model has one thrust term for all engines).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+
+from aircraft.b747_params import B747Params
+from aircraft.errors import FtacError
+from aircraft.perturbation import perturb
+from aircraft.reduced_model import derivatives_scalar, pack_params
+from aircraft.trim import trim_reduced
+from aircraft.trim_point import TrimPoint
+from cosim.actuators import ActuatorBank
+from cosim.plant import ENGINES, N_ACTUATORS, FaultState, FlightCondition, PlantOutput
+
+__all__ = ["ReducedPlant", "rk4_step"]
+
+
+def rk4_step(
+    state: tuple[float, float, float, float, float],
+    controls: tuple[float, float, float, float],
+    params: tuple[float, ...],
+    dt_s: float,
+) -> tuple[float, float, float, float, float]:
+    """One classical RK4 step of the reduced model with the controls held.
+
+    Parameters
+    ----------
+    state : tuple of 5 float
+        ``(V m/s, alpha rad, q rad/s, theta rad, h m)``.
+    controls : tuple of 4 float
+        ``(elevator_inner deg, elevator_outer deg, stabilizer deg, thrust N per engine)``.
+    params : tuple of float
+        From :func:`aircraft.reduced_model.pack_params`.
+    dt_s : float
+        Step, s.
+
+    Returns
+    -------
+    tuple of 5 float
+        The state after ``dt_s``.
+    """
+    v, a, q, th, h = state
+    ie, oe, st, thr = controls
+    f = derivatives_scalar
+    half = 0.5 * dt_s
+    k1 = f(v, a, q, th, h, ie, oe, st, thr, params)
+    k2 = f(v + half * k1[0], a + half * k1[1], q + half * k1[2], th + half * k1[3],
+           h + half * k1[4], ie, oe, st, thr, params)  # fmt: skip
+    k3 = f(v + half * k2[0], a + half * k2[1], q + half * k2[2], th + half * k2[3],
+           h + half * k2[4], ie, oe, st, thr, params)  # fmt: skip
+    k4 = f(v + dt_s * k3[0], a + dt_s * k3[1], q + dt_s * k3[2], th + dt_s * k3[3],
+           h + dt_s * k3[4], ie, oe, st, thr, params)  # fmt: skip
+    w = dt_s / 6.0
+    return (
+        v + w * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0]),
+        a + w * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1]),
+        q + w * (k1[2] + 2.0 * (k2[2] + k3[2]) + k4[2]),
+        th + w * (k1[3] + 2.0 * (k2[3] + k3[3]) + k4[3]),
+        h + w * (k1[4] + 2.0 * (k2[4] + k3[4]) + k4[4]),
+    )
+
+
+class ReducedPlant:
+    """The reduced 747 model behind the :class:`~cosim.plant.Plant` contract.
+
+    Parameters
+    ----------
+    dt_s : float
+        Step length, s (the loop's control period).
+    actuator_model : {"ideal", "realistic"}
+        See :mod:`cosim.actuators`.
+    uncertainty : mapping of str to float, optional
+        Eq. 17 relative perturbations of the plant (``mass``, ``iyy``, ``chord``,
+        ``dynamic_pressure``, ``area``; 0.2 = +20 %), applied with
+        :func:`aircraft.perturbation.perturb`.
+    params : B747Params, optional
+        Nominal parameters before perturbation (default :class:`B747Params`).
+
+    Attributes
+    ----------
+    params_ : B747Params
+        The plant's own (perturbed) parameters.
+    """
+
+    name = "reduced"
+
+    def __init__(
+        self,
+        dt_s: float,
+        actuator_model: str = "ideal",
+        uncertainty: Mapping[str, float] | None = None,
+        params: B747Params | None = None,
+    ) -> None:
+        if not (isinstance(dt_s, (int, float)) and math.isfinite(dt_s) and dt_s > 0.0):
+            raise FtacError(f"dt_s: must be a positive number of seconds, got {dt_s!r}")
+        self.dt_s = float(dt_s)
+        self.actuator_model = actuator_model
+        nominal = B747Params() if params is None else params
+        self.params_ = perturb(nominal, dict(uncertainty or {}))
+        self._packed = pack_params(self.params_)
+        self._bank = ActuatorBank(self.dt_s, actuator_model)
+        self._state = (math.nan,) * 5
+        self._t_s = 0.0
+        self._k = 0
+        self.trim_: TrimPoint | None = None
+
+    def reset(self, condition: FlightCondition) -> TrimPoint:
+        """Trim the perturbed model at ``condition``; state there, healthy actuators, t = 0.
+
+        Raises
+        ------
+        aircraft.trim_point.TrimError
+            When the model cannot trim there.
+        """
+        trim = trim_reduced(
+            self.params_,
+            condition.altitude_m,
+            condition.airspeed_mps,
+            flight_path_rad=condition.flight_path_rad,
+            elevator_deg=condition.elevator_deg,
+        )
+        self.trim_ = trim
+        self._state = tuple(float(x) for x in trim.state)
+        positions = np.empty(N_ACTUATORS)
+        positions[0] = trim.elevator_inner_deg
+        positions[1] = trim.elevator_outer_deg
+        positions[2] = trim.stabilizer_deg
+        positions[ENGINES] = trim.thrust_n_per_engine
+        self._bank.reset(positions)
+        self._t_s = 0.0
+        self._k = 0
+        return trim
+
+    def step(self, commands: np.ndarray, faults: FaultState) -> PlantOutput:
+        """Move the actuators under ``faults`` and integrate one RK4 step.
+
+        Parameters
+        ----------
+        commands : numpy.ndarray, shape (7,)
+            Actuator commands (deg, N), indexed by ``ACTUATOR_NAMES``.
+        faults : FaultState
+            Fault state for this step.
+
+        Returns
+        -------
+        PlantOutput
+            True state at the end of the step.
+        """
+        p = self._bank.step(commands, faults).tolist()
+        # The model's single thrust input is the mean engine thrust (engines are entries 3-6).
+        controls = (p[0], p[1], p[2], 0.25 * (p[3] + p[4] + p[5] + p[6]))
+        self._state = rk4_step(self._state, controls, self._packed, self.dt_s)
+        self._k += 1
+        # Time from the step count, so it never drifts from k * dt by accumulated rounding.
+        self._t_s = self._k * self.dt_s
+        return self.output()
+
+    def output(self) -> PlantOutput:
+        """The true state now (lateral-directional fields are zero on this plant)."""
+        v, a, q, th, h = self._state
+        return PlantOutput(
+            t_s=self._t_s,
+            airspeed_mps=v,
+            alpha_rad=a,
+            q_radps=q,
+            theta_rad=th,
+            altitude_m=h,
+            actuator_positions=self._bank.positions.copy(),
+        )
+
+    def close(self) -> None:
+        """Nothing to release; present for the contract."""
