@@ -1,17 +1,114 @@
-"""``ftac run``: not available yet."""
+"""``ftac run FILE``: simulate a scenario with each of its controllers and write a run directory.
+
+The run directory (default ``runs/<scenario name>``) is laid out as :mod:`cosim.run_output`
+describes and replaces an earlier one only when everything has been written. A departed run is
+a result (it is in the table, exit status 0), not an error.
+"""
 
 from __future__ import annotations
 
 import argparse
+import sys
+from pathlib import Path
 
 from aircraft.errors import FtacError
+from cosim.comparison import PAPER_SCENARIO_I, comparison_table, to_markdown, to_text
+from cosim.plant import PLANTS
+from cosim.plots import draw_run_figures
+from cosim.run_output import (
+    COMPARISON_CSV,
+    COMPARISON_MD,
+    SCENARIO_YAML,
+    staged_directory,
+    write_controller_result,
+)
+from cosim.scenario_file import (
+    check_controller_options,
+    parse_scenario,
+    read_scenario_dict,
+    write_scenario_yaml,
+)
+from ftac.registry import CONTROLLERS
 
-HELP = "run (not available yet)"
+__all__ = ["HELP", "add_arguments", "run"]
+
+HELP = "run a scenario file with its controllers and write results, table and figures"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("rest", nargs="*")
+    parser.add_argument("file", metavar="FILE", help="scenario YAML file")
+    parser.add_argument(
+        "--controller",
+        action="append",
+        metavar="NAME",
+        help="run this controller instead of the scenario's list (repeatable); "
+        f"known: {', '.join(CONTROLLERS)}",
+    )
+    parser.add_argument("--plant", choices=tuple(PLANTS), help="override the scenario's plant")
+    parser.add_argument("--seed", type=int, metavar="N", help="override the scenario's seed")
+    parser.add_argument(
+        "--out", metavar="DIR", help="run directory to write (default: runs/<scenario name>)"
+    )
+    parser.add_argument(
+        "--no-figures", action="store_true", help="write results and table, skip the figures"
+    )
+
+
+def _controllers(requested: list[str] | None, default: tuple[str, ...]) -> tuple[str, ...]:
+    if not requested:
+        return default
+    names: list[str] = []
+    for name in requested:
+        if name not in CONTROLLERS:
+            known = ", ".join(CONTROLLERS)
+            raise FtacError(f"--controller: unknown controller {name!r} (known: {known})")
+        if name not in names:
+            names.append(name)
+    return tuple(names)
 
 
 def run(args: argparse.Namespace) -> int:
-    raise FtacError("'run' is not implemented yet")
+    """Simulate, write the run directory, print the comparison table; 0 on success."""
+    from cosim.loop import simulate  # the runtime is only needed once the file is valid
+
+    raw = read_scenario_dict(args.file)
+    scenario = parse_scenario(raw, args.file)
+    if args.seed is not None and args.seed < 0:
+        raise FtacError(f"--seed: must be a non-negative integer, got {args.seed}")
+    changes: dict[str, object] = {
+        "controllers": _controllers(args.controller, scenario.controllers)
+    }
+    if args.plant is not None:
+        changes["plant"] = args.plant
+    if args.seed is not None:
+        changes["seed"] = args.seed
+    resolved = scenario.with_changes(**changes)
+    check_controller_options(resolved, raw)
+    out = Path(args.out) if args.out else Path("runs") / resolved.name
+    progress = sys.stderr.isatty()
+
+    with staged_directory(out) as staging:
+        write_scenario_yaml(resolved, staging / SCENARIO_YAML)
+        rows = []
+        for name in resolved.controllers:
+            result = simulate(resolved, name, progress=progress)
+            write_controller_result(staging, result)
+            rows.append({"controller": result.controller, "plant": result.plant, **result.metrics})
+            how = (
+                f"departed at {result.departure_time_s:.2f} s: {result.departure_reason}"
+                if result.departed
+                else "completed"
+            )
+            sys.stderr.write(f"ftac run: {resolved.name}/{name} on {result.plant}: {how}\n")
+        table = comparison_table(rows)
+        table.to_csv(staging / COMPARISON_CSV, index=False)
+        reference = PAPER_SCENARIO_I if resolved.name == "paper_scenario_1" else None
+        title = f"{resolved.name} ({resolved.plant} plant, seed {resolved.seed})"
+        markdown = to_markdown(table, title=title, paper_reference=reference)
+        (staging / COMPARISON_MD).write_text(markdown, encoding="utf-8")
+        if not args.no_figures:
+            draw_run_figures(staging)
+
+    sys.stdout.write(to_text(table))
+    sys.stdout.write(f"wrote {out}\n")
+    return 0

@@ -1,17 +1,30 @@
-"""``ftac validate``: not available yet."""
+"""``ftac validate FILE``: check a scenario file without running it."""
 
 from __future__ import annotations
 
 import argparse
+import sys
 
-from aircraft.errors import FtacError
+from cosim.scenario_file import (
+    check_controller_options,
+    parse_scenario,
+    read_scenario_dict,
+    scenario_summary,
+)
 
-HELP = "validate (not available yet)"
+__all__ = ["HELP", "add_arguments", "run"]
+
+HELP = "check a scenario file and print a one-line summary"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("rest", nargs="*")
+    parser.add_argument("file", metavar="FILE", help="scenario YAML file")
 
 
 def run(args: argparse.Namespace) -> int:
-    raise FtacError("'validate' is not implemented yet")
+    """Print ``OK <summary>`` and return 0; a bad file raises (the CLI prints it, exit 2)."""
+    raw = read_scenario_dict(args.file)
+    scenario = parse_scenario(raw, args.file)
+    check_controller_options(scenario, raw)
+    sys.stdout.write(f"OK {args.file}: {scenario_summary(scenario)}\n")
+    return 0

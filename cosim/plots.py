@@ -1,0 +1,359 @@
+"""The paper's figures for one run directory, every controller overlaid.
+
+Drawn from the files of a run directory only (``timeseries.parquet`` per controller and
+``scenario.yaml``), so ``ftac run`` and ``ftac plot`` produce the same figures:
+
+=====================  ===================================================  ===============
+file                   content                                              paper
+=====================  ===================================================  ===============
+``pitch.png``          theta vs command; theta error                        Figs. 3, 11, 12
+``airspeed.png``       airspeed vs command; airspeed error                  (Eq. 71, e_V)
+``actuators.png``      inner/outer elevator, stabilizer, thrust per engine  Figs. 4, 13
+``rules.png``          rule counts of the rho_1 and rho_2 networks          Fig. 5
+``rho_hats.png``       rho_1 hat and rho_2 hat                              Figs. 6, 14
+``centre_bounds.png``  centre envelope of each network and its bounds       Figs. 7, 8
+``width_bounds.png``   width envelope of each network and its bounds        Figs. 9, 10
+=====================  ===================================================  ===============
+
+A figure whose signals no controller logged (e.g. rule counts of a fixed-gain SMC alone) is
+not drawn. The centre and width figures read the columns listed in :data:`BOUND_COLUMNS`
+(``<stat>_<net>``: the smallest and largest centre or width over all rules and inputs of that
+network, and its projection bounds), drawn when the time series has them.
+
+Figures are built on :class:`matplotlib.figure.Figure` objects with the Agg canvas, leaving
+pyplot's global state alone.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from aircraft.errors import FtacError
+from cosim.run_output import (
+    FIGURES_DIR,
+    SCENARIO_YAML,
+    controller_dirs,
+    is_figures_dir,
+    read_timeseries,
+    staged_directory,
+)
+
+__all__ = [
+    "BOUND_COLUMNS",
+    "FIGURE_NAMES",
+    "NETWORKS",
+    "build_figures",
+    "draw_figures",
+    "draw_run_figures",
+    "fault_onsets_s",
+]
+
+NETWORKS: tuple[str, ...] = ("rho1", "rho2")
+BOUND_COLUMNS: tuple[str, ...] = tuple(
+    f"{quantity}_{stat}_{net}"
+    for net in NETWORKS
+    for quantity in ("centre", "width")
+    for stat in ("min", "max", "lower", "upper")
+)
+FIGURE_NAMES: tuple[str, ...] = (
+    "pitch.png",
+    "airspeed.png",
+    "actuators.png",
+    "rules.png",
+    "rho_hats.png",
+    "centre_bounds.png",
+    "width_bounds.png",
+)
+_DPI = 120
+_SIZE_IN = (8.0, 6.0)
+_ENGINES = ("engine_1", "engine_2", "engine_3", "engine_4")
+
+
+def _colours(n: int) -> list[tuple[float, float, float, float]]:
+    from matplotlib import colormaps
+
+    cmap = colormaps["tab10"]
+    return [cmap(i % 10) for i in range(n)]
+
+
+def _has(frame: pd.DataFrame, column: str) -> bool:
+    return column in frame.columns and bool(np.isfinite(frame[column].to_numpy(float)).any())
+
+
+def _mark_faults(ax, onsets_s: Sequence[float]) -> None:
+    for i, t in enumerate(sorted(set(onsets_s))):
+        ax.axvline(t, color="0.5", lw=0.8, ls=":", label="fault onset" if i == 0 else None)
+
+
+def _new_figure(rows: int, cols: int = 1) -> tuple[Figure, np.ndarray]:
+    fig = Figure(figsize=_SIZE_IN, layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = np.atleast_1d(fig.subplots(rows, cols, sharex=True, squeeze=False)).ravel()
+    return fig, axes
+
+
+def _finish(fig: Figure, axes: np.ndarray, title: str) -> None:
+    fig.suptitle(title)
+    for ax in axes:
+        ax.grid(True, lw=0.4, alpha=0.6)
+    for ax in axes[-fig.axes[0].get_gridspec().ncols :]:
+        ax.set_xlabel("time [s]")
+    handles, labels = [], []
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    if handles:
+        axes[0].legend(handles, labels, fontsize="small", loc="best")
+
+
+def _tracking(
+    series: Mapping[str, pd.DataFrame],
+    onsets_s: Sequence[float],
+    truth: str,
+    command: str,
+    label: str,
+    unit: str,
+    title: str,
+) -> Figure | None:
+    if not any(_has(f, truth) for f in series.values()):
+        return None
+    fig, (ax_val, ax_err) = _new_figure(2)
+    first = next(iter(series.values()))
+    if _has(first, command):
+        ax_val.plot(first["t_s"], first[command], color="k", ls="--", lw=1.0, label="command")
+    for colour, (name, frame) in zip(_colours(len(series)), series.items(), strict=True):
+        if not _has(frame, truth):
+            continue
+        ax_val.plot(frame["t_s"], frame[truth], color=colour, lw=1.2, label=name)
+        if _has(frame, command):
+            ax_err.plot(frame["t_s"], frame[truth] - frame[command], color=colour, lw=1.0)
+    for ax in (ax_val, ax_err):
+        _mark_faults(ax, onsets_s)
+    ax_val.set_ylabel(f"{label} [{unit}]")
+    ax_err.set_ylabel(f"{label} error [{unit}]")
+    ax_err.axhline(0.0, color="0.3", lw=0.6)
+    _finish(fig, np.array([ax_val, ax_err]), title)
+    return fig
+
+
+def _actuators(series: Mapping[str, pd.DataFrame], onsets_s: Sequence[float]) -> Figure | None:
+    panels = (
+        ("elevator_inner", "inner elevator [deg]"),
+        ("elevator_outer", "outer elevator [deg]"),
+        ("stabilizer", "stabilizer [deg]"),
+    )
+    if not any(_has(f, f"pos_{a}") for f in series.values() for a, _ in panels):
+        return None
+    fig, axes = _new_figure(2, 2)
+    for colour, (name, frame) in zip(_colours(len(series)), series.items(), strict=True):
+        t = frame["t_s"]
+        for ax, (actuator, _) in zip(axes, panels, strict=False):
+            if _has(frame, f"pos_{actuator}"):
+                ax.plot(t, frame[f"pos_{actuator}"], color=colour, lw=1.2, label=name)
+            if _has(frame, f"cmd_{actuator}"):
+                ax.plot(t, frame[f"cmd_{actuator}"], color=colour, lw=0.7, ls=":")
+        engines = [f"pos_{e}" for e in _ENGINES if _has(frame, f"pos_{e}")]
+        if engines:
+            # Thrust per engine, the controller's unit (the paper's T).
+            axes[3].plot(t, frame[engines].mean(axis=1) / 1000.0, color=colour, lw=1.2)
+    for ax, (_, ylabel) in zip(axes, (*panels, (None, "thrust per engine [kN]")), strict=True):
+        ax.set_ylabel(ylabel)
+        _mark_faults(ax, onsets_s)
+    _finish(fig, axes, "Actuator positions (solid) and commands (dotted)")
+    return fig
+
+
+def _pair(
+    series: Mapping[str, pd.DataFrame],
+    onsets_s: Sequence[float],
+    columns: tuple[str, str],
+    ylabels: tuple[str, str],
+    title: str,
+    step: bool = False,
+) -> Figure | None:
+    if not any(_has(f, c) for f in series.values() for c in columns):
+        return None
+    fig, axes = _new_figure(2)
+    for colour, (name, frame) in zip(_colours(len(series)), series.items(), strict=True):
+        for ax, column in zip(axes, columns, strict=True):
+            if _has(frame, column):
+                draw = ax.step if step else ax.plot
+                kwargs = {"where": "post"} if step else {}
+                draw(frame["t_s"], frame[column], color=colour, lw=1.2, label=name, **kwargs)
+    for ax, ylabel in zip(axes, ylabels, strict=True):
+        ax.set_ylabel(ylabel)
+        _mark_faults(ax, onsets_s)
+    _finish(fig, axes, title)
+    return fig
+
+
+def _bounds(
+    series: Mapping[str, pd.DataFrame], onsets_s: Sequence[float], quantity: str, title: str
+) -> Figure | None:
+    has_envelope = any(
+        _has(f, f"{quantity}_min_{net}") for f in series.values() for net in NETWORKS
+    )
+    if not has_envelope:
+        return None
+    fig, axes = _new_figure(2)
+    for colour, (name, frame) in zip(_colours(len(series)), series.items(), strict=True):
+        t = frame["t_s"]
+        for ax, net in zip(axes, NETWORKS, strict=True):
+            lo, hi = f"{quantity}_min_{net}", f"{quantity}_max_{net}"
+            if _has(frame, lo) and _has(frame, hi):
+                ax.fill_between(t, frame[lo], frame[hi], color=colour, alpha=0.25, lw=0)
+                ax.plot(t, frame[hi], color=colour, lw=1.0, label=name)
+                ax.plot(t, frame[lo], color=colour, lw=1.0)
+            for stat, style in (("lower", "--"), ("upper", "--")):
+                column = f"{quantity}_{stat}_{net}"
+                if _has(frame, column):
+                    ax.plot(t, frame[column], color=colour, lw=0.8, ls=style)
+    symbol = "c" if quantity == "centre" else "sigma"
+    for ax, net, k in zip(axes, NETWORKS, (1, 2), strict=True):
+        ax.set_ylabel(f"{symbol}, SCFNN {k} ({net}_hat)")
+        _mark_faults(ax, onsets_s)
+    _finish(fig, axes, title)
+    return fig
+
+
+def build_figures(
+    series: Mapping[str, pd.DataFrame],
+    *,
+    fault_onsets: Sequence[float] = (),
+    title: str = "",
+) -> dict[str, Figure]:
+    """Build every figure whose signals are present.
+
+    Parameters
+    ----------
+    series : mapping of str to pandas.DataFrame
+        Controller name -> its time series (columns of :func:`cosim.results.column_names`),
+        overlaid in this order.
+    fault_onsets : sequence of float
+        Fault onset times, s, marked on every axis.
+    title : str
+        Prefix of each figure title (the scenario name).
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure
+        File name (in :data:`FIGURE_NAMES` order) -> figure.
+    """
+    if not series:
+        raise FtacError("no time series to plot")
+    for name, frame in series.items():
+        if "t_s" not in frame.columns:
+            raise FtacError(f"time series of {name!r} has no 't_s' column")
+    prefix = f"{title}: " if title else ""
+    onsets = list(fault_onsets)
+    builders = {
+        "pitch.png": lambda: _tracking(
+            series, onsets, "theta_deg", "theta_cmd_deg", "theta", "deg", f"{prefix}pitch angle"
+        ),
+        "airspeed.png": lambda: _tracking(
+            series, onsets, "airspeed_mps", "airspeed_cmd_mps", "V", "m/s", f"{prefix}airspeed"
+        ),
+        "actuators.png": lambda: _actuators(series, onsets),
+        "rules.png": lambda: _pair(
+            series,
+            onsets,
+            ("n_rules_rho1", "n_rules_rho2"),
+            ("rules, rho_1 network", "rules, rho_2 network"),
+            f"{prefix}number of fuzzy rules",
+            step=True,
+        ),
+        "rho_hats.png": lambda: _pair(
+            series,
+            onsets,
+            ("rho1_hat", "rho2_hat"),
+            ("rho_1 hat", "rho_2 hat"),
+            f"{prefix}estimated bounds",
+        ),
+        "centre_bounds.png": lambda: _bounds(
+            series, onsets, "centre", f"{prefix}centre envelope (band) and bounds (dashed)"
+        ),
+        "width_bounds.png": lambda: _bounds(
+            series, onsets, "width", f"{prefix}width envelope (band) and bounds (dashed)"
+        ),
+    }
+    figures: dict[str, Figure] = {}
+    for filename in FIGURE_NAMES:
+        fig = builders[filename]()
+        if fig is not None:
+            figures[filename] = fig
+    return figures
+
+
+def draw_figures(
+    series: Mapping[str, pd.DataFrame],
+    out_dir: Path,
+    *,
+    fault_onsets: Sequence[float] = (),
+    title: str = "",
+) -> list[Path]:
+    """Build the figures (see :func:`build_figures`) and save each as PNG in ``out_dir``.
+
+    Returns
+    -------
+    list of Path
+        The files written, in :data:`FIGURE_NAMES` order.
+    """
+    written: list[Path] = []
+    for filename, fig in build_figures(series, fault_onsets=fault_onsets, title=title).items():
+        path = Path(out_dir) / filename
+        fig.savefig(path, dpi=_DPI)
+        written.append(path)
+    return written
+
+
+def fault_onsets_s(run_dir: Path) -> list[float]:
+    """Fault onset times, s, from ``scenario.yaml`` of a run directory (empty when absent)."""
+    return _scenario_facts(run_dir)[1]
+
+
+def _scenario_facts(run_dir: Path) -> tuple[str, list[float]]:
+    """(scenario name, fault onsets in s) from ``scenario.yaml``; ("", []) when absent."""
+    from cosim.scenario_file import load_scenario
+
+    path = run_dir / SCENARIO_YAML
+    if not path.is_file():
+        return "", []
+    scenario = load_scenario(path)
+    return scenario.name, sorted({f.onset_s for f in scenario.faults})
+
+
+def draw_run_figures(run_dir: str | Path) -> list[Path]:
+    """(Re)draw the figures of a run directory into ``run_dir/figures``.
+
+    The new figures replace the old ones only once all are drawn.
+
+    Parameters
+    ----------
+    run_dir : str or Path
+        A directory written by ``ftac run`` (or its staging directory).
+
+    Returns
+    -------
+    list of Path
+        The figure files, under ``run_dir/figures``.
+    """
+    root = Path(run_dir)
+    if not root.is_dir():
+        raise FtacError(f"{run_dir}: not a directory")
+    dirs = controller_dirs(root)
+    if not dirs:
+        raise FtacError(f"{run_dir}: no <controller>/timeseries.parquet found; not a run directory")
+    series = {d.name: read_timeseries(d) for d in dirs}
+    name, onsets = _scenario_facts(root)
+    final = root / FIGURES_DIR
+    with staged_directory(final, replaceable=is_figures_dir) as staging:
+        written = draw_figures(series, staging, fault_onsets=onsets, title=name)
+    return [final / p.name for p in written]

@@ -1,0 +1,971 @@
+"""Scenario files: YAML on disk <-> :class:`cosim.scenario.Scenario`, with a checked schema.
+
+The file format is written for people: angles in degrees (``_deg`` keys), uncertainties in
+percent (``_pct`` keys), fault biases in the actuator's own unit (``bias_deg`` for surfaces,
+``bias_n`` for engines), group names for actuators (``elevators``, ``engines``). The
+:class:`~cosim.scenario.Scenario` built from it keeps SI units and radians where its field names
+say so. ``docs/scenarios.md`` describes every key.
+
+Every problem is reported as one :class:`ScenarioFileError` line of the form
+``FILE:LINE: FIELD: REASON`` (the line is left out when it is not known, e.g. for a dict built
+in memory). Checks cover unknown keys (with a suggestion for typos), duplicate keys, types,
+ranges (gain in [0, 2], bias inside the actuator's travel, onset inside the run), and names of
+controllers, plants and actuators.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import fields as dataclass_fields
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from aircraft.actuator_limits import limits_for
+from aircraft.errors import FtacError
+from cosim.plant import ACTUATOR_NAMES, ACTUATOR_UNITS, PLANTS, FlightCondition
+from cosim.scenario import (
+    FAULT_TYPES,
+    REFERENCE_TYPES,
+    DepartureLimits,
+    FaultSpec,
+    PrefilterSpec,
+    ReferenceSegment,
+    ReferenceSpec,
+    Scenario,
+    SensorSpec,
+)
+from ftac.registry import CONTROLLERS
+
+__all__ = [
+    "ACTUATOR_GROUPS",
+    "ACTUATOR_MODELS",
+    "NOISE_CHANNELS",
+    "UNCERTAINTY_NAMES",
+    "ScenarioFileError",
+    "check_controller_options",
+    "load_scenario",
+    "parse_scenario",
+    "read_scenario_dict",
+    "scenario_summary",
+    "scenario_to_dict",
+    "write_scenario_yaml",
+]
+
+ACTUATOR_GROUPS: Mapping[str, tuple[str, ...]] = {
+    "elevators": ("elevator_inner", "elevator_outer"),
+    "engines": ("engine_1", "engine_2", "engine_3", "engine_4"),
+}
+ACTUATOR_MODELS: tuple[str, ...] = ("ideal", "realistic")
+NOISE_CHANNELS: tuple[str, ...] = (
+    "theta_deg",
+    "q_degps",
+    "airspeed_mps",
+    "alpha_deg",
+    "altitude_m",
+)
+# Eq. 17 parameters; the file gives each as ``<name>_pct``.
+UNCERTAINTY_NAMES: tuple[str, ...] = ("mass", "iyy", "chord", "dynamic_pressure", "area")
+
+# Perturbations beyond +-50 % no longer describe a 747 (the paper uses up to 20 %).
+_UNCERTAINTY_MAX_PCT = 50.0
+# Limits of what the reduced model and the JSBSim definition are meant to cover.
+_RATE_HZ_RANGE = (1.0, 2000.0)
+_DURATION_MAX_S = 24 * 3600.0
+_FLIGHT_PATH_MAX_DEG = 15.0
+_THETA_AMPLITUDE_MAX_DEG = 30.0
+_AIRSPEED_AMPLITUDE_MAX_MPS = 100.0
+_NAME_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+
+_TOP_KEYS = (
+    "name",
+    "description",
+    "duration_s",
+    "rate_hz",
+    "plant",
+    "controller",
+    "controllers",
+    "controller_options",
+    "seed",
+    "initial",
+    "reference",
+    "uncertainty",
+    "actuators",
+    "faults",
+    "sensors",
+    "departure",
+)
+_INITIAL_KEYS = ("altitude_m", "airspeed_mps", "flight_path_deg", "elevator_deg")
+_REFERENCE_KEYS = ("theta", "airspeed", "prefilter")
+_PREFILTER_KEYS = ("natural_frequency_radps", "damping")
+# Keys of one reference segment beyond ``type`` and ``start_s``, by type: (required, optional).
+_SEGMENT_KEYS: Mapping[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
+    "step": ((), ()),
+    "ramp": (("duration_s",), ()),
+    "doublet": (("duration_s",), ()),
+    "sine": (("period_s",), ("duration_s",)),
+}
+# Keys of one fault beyond ``actuator``, ``type``, ``onset_s`` and ``end_s``, by type. ``bias``
+# and ``rate`` stand for their unit-suffixed spellings (deg for surfaces, N for engines).
+_FAULT_KEYS: Mapping[str, tuple[str, ...]] = {
+    "gain_bias": ("gain", "bias", "shape", "ramp_s"),
+    "stuck": (),
+    "hardover": ("direction",),
+    "float": (),
+    "runaway": ("rate",),
+    "engine_loss": (),
+}
+_FAULT_SHAPES = ("step", "ramp")
+_SURFACE_SUFFIX = {"bias": "bias_deg", "rate": "rate_degps"}
+_ENGINE_SUFFIX = {"bias": "bias_n", "rate": "rate_nps"}
+_MISSING = object()
+
+
+class ScenarioFileError(FtacError):
+    """A scenario file (or raw scenario dict) that does not describe a valid scenario.
+
+    Parameters
+    ----------
+    source : str
+        The file (or ``<memory>``).
+    field : str
+        Dotted path of the offending key, e.g. ``faults[1].gain``.
+    reason : str
+        What is wrong, one line.
+    line : int or None
+        1-based line in ``source`` where it is known.
+    """
+
+    def __init__(self, source: str, field: str, reason: str, line: int | None = None) -> None:
+        self.source = source
+        self.field = field
+        self.reason = " ".join(str(reason).split())  # the CLI prints exactly one line
+        self.line = line
+        where = f"{source}:{line}" if line is not None else source
+        super().__init__(f"{where}: {field}: {self.reason}")
+
+
+# --------------------------------------------------------------------------------------------
+# YAML reading with line numbers
+
+
+class _MarkedDict(dict):
+    """A YAML mapping that remembers its own line and the line of each key (1-based)."""
+
+    line: int | None = None
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.key_lines: dict[Any, int] = {}
+
+
+class _MarkedList(list):
+    """A YAML sequence that remembers its own line and the line of each item (1-based)."""
+
+    line: int | None = None
+
+    def __init__(self, *args: Any) -> None:
+        super().__init__(*args)
+        self.item_lines: list[int] = []
+
+
+class _Loader(yaml.SafeLoader):
+    """Safe YAML loader that records line numbers, refuses duplicate keys and reads ``1e3``
+    as a number (PyYAML otherwise follows YAML 1.1, where a float needs a dot)."""
+
+
+class _DuplicateKeyError(yaml.constructor.ConstructorError):
+    """A key given twice in one mapping (PyYAML would silently keep the last one)."""
+
+    def __init__(self, key: Any, mark: yaml.Mark) -> None:
+        super().__init__(None, None, f"duplicate key {key!r}", mark)
+        self.key = key
+
+
+def _construct_mapping(loader: _Loader, node: yaml.MappingNode):
+    loader.flatten_mapping(node)
+    data = _MarkedDict()
+    data.line = node.start_mark.line + 1
+    yield data
+    for key_node, value_node in node.value:
+        key = loader.construct_object(key_node, deep=True)
+        try:
+            hash(key)
+        except TypeError:
+            raise yaml.constructor.ConstructorError(
+                None, None, "a mapping key must be a plain value", key_node.start_mark
+            ) from None
+        if key in data:
+            raise _DuplicateKeyError(key, key_node.start_mark)
+        data[key] = loader.construct_object(value_node, deep=True)
+        data.key_lines[key] = key_node.start_mark.line + 1
+
+
+def _construct_sequence(loader: _Loader, node: yaml.SequenceNode):
+    data = _MarkedList()
+    data.line = node.start_mark.line + 1
+    yield data
+    for item in node.value:
+        data.append(loader.construct_object(item, deep=True))
+        data.item_lines.append(item.start_mark.line + 1)
+
+
+# add_constructor / add_implicit_resolver copy the tables into the subclass first, so the
+# shared yaml.SafeLoader is left as it was.
+_Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+_Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
+
+
+def read_scenario_dict(path: str | Path) -> dict:
+    """Read a scenario file as raw YAML (no schema checks).
+
+    Parameters
+    ----------
+    path : str or Path
+        The YAML file.
+
+    Returns
+    -------
+    dict
+        The top-level mapping. Nested mappings and lists carry the line numbers that
+        :func:`parse_scenario` uses in its messages.
+
+    Raises
+    ------
+    ScenarioFileError
+        The file cannot be read, is empty, is not valid YAML or is not a mapping at the top.
+    """
+    source = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ScenarioFileError(source, "(file)", "file not found") from None
+    except IsADirectoryError:
+        raise ScenarioFileError(source, "(file)", "is a directory, not a scenario file") from None
+    except UnicodeDecodeError as exc:
+        raise ScenarioFileError(source, "(file)", f"not UTF-8 text ({exc.reason})") from None
+    except OSError as exc:
+        raise ScenarioFileError(source, "(file)", exc.strerror or str(exc)) from None
+    try:
+        data = yaml.load(text, Loader=_Loader)  # a SafeLoader subclass: no arbitrary objects
+    except _DuplicateKeyError as exc:
+        line = exc.problem_mark.line + 1
+        raise ScenarioFileError(
+            source, str(exc.key), "given twice in the same mapping", line
+        ) from None
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = mark.line + 1 if mark is not None else None
+        reason = exc.problem or exc.context or "invalid YAML"
+        raise ScenarioFileError(source, "(yaml)", f"invalid YAML: {reason}", line) from None
+    except yaml.YAMLError as exc:
+        raise ScenarioFileError(source, "(yaml)", f"invalid YAML: {exc}") from None
+    if data is None:
+        raise ScenarioFileError(source, "(file)", "the file is empty; a scenario is a mapping")
+    if not isinstance(data, dict):
+        raise ScenarioFileError(
+            source, "(top level)", f"must be a mapping of keys, got {_kind(data)}", 1
+        )
+    return data
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The YAML file.
+
+    Returns
+    -------
+    Scenario
+        With ``source`` set to ``str(path)``.
+
+    Raises
+    ------
+    ScenarioFileError
+        Naming the file, the line where known, the field and the reason.
+    """
+    return parse_scenario(read_scenario_dict(path), str(path))
+
+
+# --------------------------------------------------------------------------------------------
+# Checked access to one mapping
+
+
+def _kind(value: Any) -> str:
+    if value is None:
+        return "nothing (null)"
+    if isinstance(value, bool):
+        return f"a boolean ({str(value).lower()})"
+    if isinstance(value, int | float):
+        return f"a number ({value!r})"
+    if isinstance(value, str):
+        return f"a string ({value!r})"
+    if isinstance(value, list):
+        return "a list"
+    if isinstance(value, dict):
+        return "a mapping"
+    return type(value).__name__
+
+
+def _plain(value: Any) -> Any:
+    """Deep copy of YAML data as plain dicts and lists (no line bookkeeping)."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_plain(v) for v in value]
+    return value
+
+
+class _Map:
+    """Typed, range-checked reads from one mapping; errors carry file, line and field path."""
+
+    def __init__(self, data: Mapping, path: str, source: str, line: int | None) -> None:
+        self.data = data
+        self.path = path
+        self.source = source
+        self.line = line
+
+    def field(self, key: str) -> str:
+        return f"{self.path}.{key}" if self.path else key
+
+    def line_of(self, key: Any) -> int | None:
+        lines = getattr(self.data, "key_lines", None)
+        if lines and key in lines:
+            return lines[key]
+        return self.line
+
+    def error(self, key: str | None, reason: str) -> ScenarioFileError:
+        if key is None:
+            return ScenarioFileError(self.source, self.path or "(top level)", reason, self.line)
+        return ScenarioFileError(self.source, self.field(key), reason, self.line_of(key))
+
+    def check_keys(self, allowed: Sequence[str], required: Sequence[str] = ()) -> None:
+        for key in self.data:
+            if not isinstance(key, str):
+                raise ScenarioFileError(
+                    self.source,
+                    self.path or "(top level)",
+                    f"key {key!r} is not a name",
+                    self.line_of(key),
+                )
+            if key not in allowed:
+                hint = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
+                tip = f" (did you mean {hint[0]!r}?)" if hint else ""
+                known = ", ".join(allowed)
+                raise self.error(key, f"unknown key{tip}; allowed here: {known}")
+        for key in required:
+            if key not in self.data:
+                raise self.error(None, f"missing required key {key!r}")
+
+    def has(self, key: str) -> bool:
+        return key in self.data
+
+    def raw(self, key: str, default: Any = _MISSING) -> Any:
+        if key in self.data:
+            return self.data[key]
+        if default is _MISSING:
+            raise self.error(None, f"missing required key {key!r}")
+        return default
+
+    def number(
+        self,
+        key: str,
+        default: Any = _MISSING,
+        *,
+        lo: float | None = None,
+        hi: float | None = None,
+        lo_open: bool = False,
+        hi_open: bool = False,
+        integer: bool = False,
+        unit: str = "",
+    ) -> Any:
+        value = self.raw(key, default)
+        if key not in self.data:
+            return value
+        if value is None and default is None:
+            return None
+        want = "an integer" if integer else "a number"
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise self.error(key, f"must be {want}, got {_kind(value)}")
+        if integer and isinstance(value, float):
+            if not value.is_integer():
+                raise self.error(key, f"must be {want}, got {value!r}")
+            value = int(value)
+        if not math.isfinite(value):
+            raise self.error(key, f"must be finite, got {value!r}")
+        low_bad = lo is not None and (value <= lo if lo_open else value < lo)
+        high_bad = hi is not None and (value >= hi if hi_open else value > hi)
+        if low_bad or high_bad:
+            raise self.error(
+                key, f"{value:g}{unit} is {_range_text(lo, hi, lo_open, hi_open, unit)}"
+            )
+        return int(value) if integer else float(value)
+
+    def string(
+        self, key: str, default: Any = _MISSING, choices: Sequence[str] | None = None
+    ) -> Any:
+        value = self.raw(key, default)
+        if key not in self.data:
+            return value
+        if not isinstance(value, str):
+            raise self.error(key, f"must be a string, got {_kind(value)}")
+        if choices is not None and value not in choices:
+            raise self.error(key, _unknown_name(value, choices))
+        return value
+
+    def submap(self, key: str, *, optional: bool = True) -> _Map:
+        if key not in self.data:
+            if optional:
+                return _Map({}, self.field(key), self.source, self.line)
+            raise self.error(None, f"missing required key {key!r}")
+        value = self.data[key]
+        if value is None and optional:
+            value = {}
+        if not isinstance(value, dict):
+            raise self.error(key, f"must be a mapping, got {_kind(value)}")
+        return _Map(value, self.field(key), self.source, getattr(value, "line", self.line_of(key)))
+
+    def items(self, key: str) -> list[tuple[Any, str, int | None]]:
+        """The entries of a list (``None`` = empty): (value, field path, line)."""
+        value = self.data.get(key)
+        if value is None:
+            return []
+        if not isinstance(value, list):
+            raise self.error(key, f"must be a list, got {_kind(value)}")
+        lines = getattr(value, "item_lines", None) or [self.line_of(key)] * len(value)
+        return [(v, f"{self.field(key)}[{i}]", lines[i]) for i, v in enumerate(value)]
+
+
+def _range_text(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool, unit: str) -> str:
+    if lo is not None and hi is not None:
+        left = "(" if lo_open else "["
+        right = ")" if hi_open else "]"
+        return f"outside {left}{lo:g}, {hi:g}{right}{unit}"
+    if lo is not None:
+        return f"{'not above' if lo_open else 'below'} {lo:g}{unit}"
+    return f"{'not below' if hi_open else 'above'} {hi:g}{unit}"
+
+
+def _unknown_name(value: str, choices: Sequence[str]) -> str:
+    hint = difflib.get_close_matches(value, list(choices), n=1, cutoff=0.6)
+    tip = f" (did you mean {hint[0]!r}?)" if hint else ""
+    return f"unknown name {value!r}{tip}; known: {', '.join(choices)}"
+
+
+def _item_map(value: Any, path: str, source: str, line: int | None) -> _Map:
+    if not isinstance(value, dict):
+        raise ScenarioFileError(source, path, f"must be a mapping, got {_kind(value)}", line)
+    return _Map(value, path, source, getattr(value, "line", line))
+
+
+# --------------------------------------------------------------------------------------------
+# Parsing
+
+
+def parse_scenario(raw: Mapping[str, Any], source: str = "<memory>") -> Scenario:
+    """Validate raw scenario data and build the :class:`~cosim.scenario.Scenario`.
+
+    Parameters
+    ----------
+    raw : mapping
+        The top-level YAML mapping (from :func:`read_scenario_dict`, or built in code).
+    source : str
+        Where it came from, for messages and ``Scenario.source``.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ScenarioFileError
+        On the first problem found, naming ``source``, the line where known, the field and the
+        reason.
+    """
+    if not isinstance(raw, Mapping):
+        raise ScenarioFileError(source, "(top level)", f"must be a mapping, got {_kind(raw)}", 1)
+    top = _Map(raw, "", source, getattr(raw, "line", None))
+    top.check_keys(_TOP_KEYS, required=("name", "duration_s", "initial"))
+
+    name = top.string("name")
+    if not _NAME_PATTERN.match(name):
+        raise top.error(
+            "name", f"{name!r} is not usable as a run directory name (letters, digits, _ . -)"
+        )
+    description = top.string("description", "")
+    duration_s = top.number("duration_s", lo=0.0, hi=_DURATION_MAX_S, lo_open=True, unit=" s")
+    rate_hz = top.number("rate_hz", 100.0, lo=_RATE_HZ_RANGE[0], hi=_RATE_HZ_RANGE[1], unit=" Hz")
+    if round(duration_s * rate_hz) < 1:
+        raise top.error(
+            "duration_s", f"{duration_s:g} s is shorter than one step at {rate_hz:g} Hz"
+        )
+    plant = top.string("plant", "reduced", choices=tuple(PLANTS))
+    controllers = _parse_controllers(top)
+    options = _parse_controller_options(top)
+    seed = top.number("seed", 0, lo=0, hi=2**32 - 1, integer=True)
+    actuator_model = top.string("actuators", "ideal", choices=ACTUATOR_MODELS)
+    departure = _parse_departure(top.submap("departure"))
+    initial = _parse_initial(top.submap("initial", optional=False), departure)
+    reference = _parse_reference(top.submap("reference"), duration_s)
+    uncertainty = _parse_uncertainty(top.submap("uncertainty"))
+    faults = _parse_faults(top, duration_s)
+    sensors = _parse_sensors(top.submap("sensors"))
+    return Scenario(
+        name=name,
+        duration_s=duration_s,
+        rate_hz=rate_hz,
+        plant=plant,
+        controllers=controllers,
+        initial=initial,
+        reference=reference,
+        uncertainty=uncertainty,
+        actuator_model=actuator_model,
+        faults=faults,
+        sensors=sensors,
+        seed=seed,
+        description=description,
+        controller_options=options,
+        departure=departure,
+        source=source,
+    )
+
+
+def _parse_controllers(top: _Map) -> tuple[str, ...]:
+    known = tuple(CONTROLLERS)
+    if top.has("controller") and top.has("controllers"):
+        raise top.error("controllers", "give either 'controller' or 'controllers', not both")
+    if top.has("controller"):
+        return (top.string("controller", choices=known),)
+    if not top.has("controllers"):
+        raise top.error(None, "missing required key 'controller' (or a 'controllers' list)")
+    entries = top.items("controllers")
+    if not entries:
+        raise top.error("controllers", "must name at least one controller")
+    names: list[str] = []
+    for value, path, line in entries:
+        if not isinstance(value, str):
+            raise ScenarioFileError(top.source, path, f"must be a string, got {_kind(value)}", line)
+        if value not in known:
+            raise ScenarioFileError(top.source, path, _unknown_name(value, known), line)
+        if value in names:
+            raise ScenarioFileError(top.source, path, f"{value!r} is listed twice", line)
+        names.append(value)
+    return tuple(names)
+
+
+def _parse_controller_options(top: _Map) -> dict[str, dict[str, Any]]:
+    block = top.submap("controller_options")
+    known = tuple(CONTROLLERS)
+    options: dict[str, dict[str, Any]] = {}
+    for key, value in block.data.items():
+        if key not in known:
+            raise block.error(str(key), _unknown_name(str(key), known))
+        sub = block.submap(key)
+        for option in sub.data:
+            if not isinstance(option, str) or not option.isidentifier():
+                raise sub.error(str(option), "an option name must be a Python identifier")
+        options[key] = _plain(dict(value or {}))
+    return options
+
+
+def _parse_departure(block: _Map) -> DepartureLimits:
+    names = tuple(f.name for f in dataclass_fields(DepartureLimits))
+    block.check_keys(names)
+    defaults = DepartureLimits()
+    values = {n: block.number(n, getattr(defaults, n)) for n in names}
+    for low, high in (
+        ("alpha_min_deg", "alpha_max_deg"),
+        ("airspeed_min_mps", "airspeed_max_mps"),
+        ("altitude_min_m", "altitude_max_m"),
+    ):
+        if values[low] >= values[high]:
+            key = high if block.has(high) else low
+            raise block.error(
+                key, f"{low} ({values[low]:g}) must be below {high} ({values[high]:g})"
+            )
+    for key in ("theta_max_abs_deg", "phi_max_abs_deg", "airspeed_min_mps", "altitude_max_m"):
+        if values[key] <= 0.0:
+            raise block.error(key, f"must be positive, got {values[key]:g}")
+    return DepartureLimits(**values)
+
+
+def _parse_initial(block: _Map, departure: DepartureLimits) -> FlightCondition:
+    block.check_keys(_INITIAL_KEYS, required=("altitude_m", "airspeed_mps"))
+    altitude_m = block.number(
+        "altitude_m", lo=departure.altitude_min_m, hi=departure.altitude_max_m, unit=" m"
+    )
+    airspeed_mps = block.number(
+        "airspeed_mps", lo=departure.airspeed_min_mps, hi=departure.airspeed_max_mps, unit=" m/s"
+    )
+    gamma_deg = block.number(
+        "flight_path_deg", 0.0, lo=-_FLIGHT_PATH_MAX_DEG, hi=_FLIGHT_PATH_MAX_DEG, unit=" deg"
+    )
+    elevator = limits_for("elevator_inner")
+    elevator_deg = block.number(
+        "elevator_deg", 0.0, lo=elevator.position_min, hi=elevator.position_max, unit=" deg"
+    )
+    return FlightCondition(
+        altitude_m=altitude_m,
+        airspeed_mps=airspeed_mps,
+        flight_path_rad=math.radians(gamma_deg),
+        elevator_deg=elevator_deg,
+    )
+
+
+def _parse_reference(block: _Map, duration_s: float) -> ReferenceSpec:
+    block.check_keys(_REFERENCE_KEYS)
+    theta = tuple(
+        _parse_segment(
+            v, p, block.source, ln, "amplitude_deg", _THETA_AMPLITUDE_MAX_DEG, " deg", duration_s
+        )
+        for v, p, ln in block.items("theta")
+    )
+    airspeed = tuple(
+        _parse_segment(
+            v, p, block.source, ln, "amplitude_mps", _AIRSPEED_AMPLITUDE_MAX_MPS, " m/s", duration_s
+        )
+        for v, p, ln in block.items("airspeed")
+    )
+    return ReferenceSpec(theta=theta, airspeed=airspeed, prefilter=_parse_prefilter(block))
+
+
+def _parse_segment(
+    value: Any,
+    path: str,
+    source: str,
+    line: int | None,
+    amplitude_key: str,
+    amplitude_max: float,
+    unit: str,
+    duration_s: float,
+) -> ReferenceSegment:
+    seg = _item_map(value, path, source, line)
+    every = {k for req, opt in _SEGMENT_KEYS.values() for k in (*req, *opt)}
+    seg.check_keys(("type", "start_s", amplitude_key, *sorted(every)))  # typos first
+    kind = seg.string("type", choices=REFERENCE_TYPES)
+    required, optional = _SEGMENT_KEYS[kind]
+    seg.check_keys(
+        ("type", "start_s", amplitude_key, *required, *optional),
+        required=("start_s", amplitude_key, *required),
+    )
+    start_s = seg.number("start_s", lo=0.0, hi=duration_s, unit=" s")
+    amplitude = seg.number(amplitude_key, lo=-amplitude_max, hi=amplitude_max, unit=unit)
+    seg_duration = seg.number("duration_s", None, lo=0.0, lo_open=True, unit=" s")
+    period_s = seg.number("period_s", None, lo=0.0, lo_open=True, unit=" s")
+    return ReferenceSegment(
+        type=kind, start_s=start_s, amplitude=amplitude, duration_s=seg_duration, period_s=period_s
+    )
+
+
+def _parse_prefilter(block: _Map) -> PrefilterSpec:
+    if not block.has("prefilter"):
+        return PrefilterSpec()
+    value = block.raw("prefilter")
+    # ``prefilter: off`` reads as False in YAML 1.1; both spellings mean "no prefilter".
+    if value is False or value is None or value == "off":
+        return PrefilterSpec(natural_frequency_radps=0.0)
+    pre = block.submap("prefilter")
+    pre.check_keys(_PREFILTER_KEYS)
+    defaults = PrefilterSpec()
+    omega = pre.number(
+        "natural_frequency_radps",
+        defaults.natural_frequency_radps,
+        lo=0.0,
+        hi=100.0,
+        unit=" rad/s",
+    )
+    damping = pre.number("damping", defaults.damping, lo=0.0, hi=10.0, lo_open=True)
+    return PrefilterSpec(natural_frequency_radps=omega, damping=damping)
+
+
+def _parse_uncertainty(block: _Map) -> dict[str, float]:
+    keys = tuple(f"{n}_pct" for n in UNCERTAINTY_NAMES)
+    block.check_keys(keys)
+    limit = _UNCERTAINTY_MAX_PCT
+    return {
+        key[: -len("_pct")]: block.number(key, lo=-limit, hi=limit, unit=" %") / 100.0
+        for key in keys
+        if block.has(key)
+    }
+
+
+def _parse_sensors(block: _Map) -> SensorSpec:
+    block.check_keys(("noise_std",))
+    noise = block.submap("noise_std")
+    noise.check_keys(NOISE_CHANNELS)
+    return SensorSpec(
+        noise_std={c: noise.number(c, lo=0.0) for c in NOISE_CHANNELS if noise.has(c)}
+    )
+
+
+def _resolve_actuators(fault: _Map) -> tuple[str, ...]:
+    value = fault.raw("actuator")
+    known = (*ACTUATOR_NAMES, *ACTUATOR_GROUPS)
+    entries = value if isinstance(value, list) else [value]
+    if not entries:
+        raise fault.error("actuator", "names no actuator")
+    names: list[str] = []
+    for entry in entries:
+        if not isinstance(entry, str):
+            raise fault.error("actuator", f"must be an actuator name, got {_kind(entry)}")
+        if entry not in known:
+            raise fault.error("actuator", _unknown_name(entry, known))
+        for name in ACTUATOR_GROUPS.get(entry, (entry,)):
+            if name in names:
+                raise fault.error("actuator", f"{name!r} is named twice")
+            names.append(name)
+    return tuple(names)
+
+
+def _parse_faults(top: _Map, duration_s: float) -> tuple[FaultSpec, ...]:
+    specs: list[FaultSpec] = []
+    windows: dict[str, list[tuple[float, float, str]]] = {}
+    for value, path, line in top.items("faults"):
+        fault = _item_map(value, path, top.source, line)
+        every = {v for table in (_SURFACE_SUFFIX, _ENGINE_SUFFIX) for v in table.values()}
+        every |= {k for keys in _FAULT_KEYS.values() for k in keys} - {"bias", "rate"}
+        # Typos first, so a misspelt 'type' is reported as such and not as missing.
+        fault.check_keys(("actuator", "type", "onset_s", "end_s", *sorted(every)))
+        if not fault.has("actuator"):
+            raise fault.error(None, "missing required key 'actuator'")
+        kind = fault.string("type", choices=FAULT_TYPES)
+        actuators = _resolve_actuators(fault)
+        engines = [a for a in actuators if a.startswith("engine_")]
+        surfaces = [a for a in actuators if not a.startswith("engine_")]
+        if engines and surfaces:
+            raise fault.error("actuator", "mixes surfaces and engines; give them as two faults")
+        spelled = _ENGINE_SUFFIX if engines else _SURFACE_SUFFIX
+        other = _SURFACE_SUFFIX if engines else _ENGINE_SUFFIX
+        for key in other.values():
+            if fault.has(key):
+                unit_of = "engines (N)" if engines else "surfaces (deg)"
+                raise fault.error(
+                    key, f"wrong unit for {unit_of}; use {spelled[key.split('_')[0]]!r}"
+                )
+        extra = tuple(spelled.get(k, k) for k in _FAULT_KEYS[kind])
+        fault.check_keys(("actuator", "type", "onset_s", "end_s", *extra), required=("onset_s",))
+        onset_s = fault.number("onset_s", lo=0.0, hi=duration_s, unit=" s")
+        end_s = fault.number("end_s", None, lo=onset_s, lo_open=True, unit=" s")
+        if kind == "engine_loss" and surfaces:
+            raise fault.error("type", "'engine_loss' applies to engines only")
+        if kind == "float" and engines:
+            raise fault.error(
+                "type", "'float' applies to surfaces; use 'engine_loss' for an engine"
+            )
+        params: dict[str, Any] = {}
+        if kind == "gain_bias":
+            params["gain"] = fault.number("gain", 1.0, lo=0.0, hi=2.0)
+            bias_key = spelled["bias"]
+            bias = fault.number(bias_key, 0.0)
+            for name in actuators:
+                _check_bias(fault, bias_key, bias, name)
+            params["bias"] = bias
+            shape = fault.string("shape", "step", choices=_FAULT_SHAPES)
+            params["shape"] = shape
+            if shape == "ramp":
+                params["ramp_s"] = fault.number("ramp_s", lo=0.0, lo_open=True, unit=" s")
+            elif fault.has("ramp_s"):
+                raise fault.error("ramp_s", "applies only with shape: ramp")
+            if params["gain"] == 1.0 and bias == 0.0:
+                raise fault.error(None, "gain 1 and bias 0 is no fault; set 'gain' or a bias")
+        elif kind == "hardover":
+            direction = fault.number("direction", 1, integer=True)
+            if direction not in (-1, 1):
+                raise fault.error(
+                    "direction", f"must be 1 (towards the upper limit) or -1, got {direction}"
+                )
+            params["direction"] = direction
+        elif kind == "runaway":
+            rate_key = spelled["rate"]
+            rate = fault.number(rate_key)
+            if rate == 0.0:
+                raise fault.error(rate_key, "a runaway needs a non-zero rate")
+            params["rate_per_s"] = rate
+        stop = math.inf if end_s is None else end_s
+        for name in actuators:
+            for start, finish, where in windows.get(name, []):
+                if onset_s < finish and start < stop:
+                    raise fault.error(
+                        "onset_s", f"{name} already has a fault active then ({where})"
+                    )
+            windows.setdefault(name, []).append((onset_s, stop, path))
+            specs.append(
+                FaultSpec(actuator=name, type=kind, onset_s=onset_s, end_s=end_s, **params)
+            )
+    return tuple(specs)
+
+
+def _check_bias(fault: _Map, key: str, bias: float, actuator: str) -> None:
+    limits = limits_for(actuator)
+    unit = " " + ACTUATOR_UNITS[ACTUATOR_NAMES.index(actuator)]
+    if actuator.startswith("engine_"):
+        # A thrust offset may be negative (a partial loss); either way it is bounded by the
+        # thrust available.
+        lo, hi = -limits.position_max, limits.position_max
+    else:
+        lo, hi = limits.position_min, limits.position_max
+    if not lo <= bias <= hi:
+        raise fault.error(
+            key, f"{bias:g}{unit} is outside the travel of {actuator} [{lo:g}, {hi:g}]{unit}"
+        )
+
+
+def check_controller_options(scenario: Scenario, raw: Mapping[str, Any] | None = None) -> None:
+    """Build each of the scenario's controllers once, so bad ``controller_options`` are
+    reported against the file before anything runs.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    raw : mapping, optional
+        The raw YAML it came from, for line numbers.
+
+    Raises
+    ------
+    ScenarioFileError
+        Field ``controller_options.<name>``, with the controller's own reason.
+    """
+    from ftac.registry import make_controller  # controllers load only when asked for
+
+    block = raw.get("controller_options") if isinstance(raw, Mapping) else None
+    for name in scenario.controllers:
+        options = dict(scenario.controller_options.get(name, {}))
+        try:
+            make_controller(name, dt_s=scenario.dt_s, **options)
+        except FtacError as exc:
+            line = None
+            if isinstance(block, dict):
+                line = getattr(block, "key_lines", {}).get(name, getattr(block, "line", None))
+            field = f"controller_options.{name}" if options else f"controllers ({name})"
+            raise ScenarioFileError(scenario.source, field, str(exc), line) from None
+        except TypeError as exc:  # a factory without **options refuses an unknown keyword
+            raise ScenarioFileError(
+                scenario.source, f"controller_options.{name}", str(exc), None
+            ) from None
+
+
+# --------------------------------------------------------------------------------------------
+# Writing
+
+
+def scenario_to_dict(scenario: Scenario) -> dict[str, Any]:
+    """The scenario in file form, fully resolved (every default written, groups expanded).
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    dict
+        Plain data (str, float, int, bool, list, dict) that :func:`parse_scenario` turns back into
+        an equal scenario (floats converted between degrees and radians, or to and from percent,
+        may differ in the last bit).
+    """
+    out: dict[str, Any] = {
+        "name": scenario.name,
+        "description": scenario.description,
+        "duration_s": float(scenario.duration_s),
+        "rate_hz": float(scenario.rate_hz),
+        "plant": scenario.plant,
+        "controllers": list(scenario.controllers),
+    }
+    if scenario.controller_options:
+        out["controller_options"] = _plain(
+            {k: dict(v) for k, v in scenario.controller_options.items()}
+        )
+    out["seed"] = int(scenario.seed)
+    initial = scenario.initial
+    out["initial"] = {
+        "altitude_m": float(initial.altitude_m),
+        "airspeed_mps": float(initial.airspeed_mps),
+        "flight_path_deg": math.degrees(initial.flight_path_rad),
+        "elevator_deg": float(initial.elevator_deg),
+    }
+    ref = scenario.reference
+    out["reference"] = {
+        "theta": [_segment_to_dict(s, "amplitude_deg") for s in ref.theta],
+        "airspeed": [_segment_to_dict(s, "amplitude_mps") for s in ref.airspeed],
+        "prefilter": {
+            "natural_frequency_radps": float(ref.prefilter.natural_frequency_radps),
+            "damping": float(ref.prefilter.damping),
+        },
+    }
+    out["uncertainty"] = {f"{k}_pct": 100.0 * float(v) for k, v in scenario.uncertainty.items()}
+    out["actuators"] = scenario.actuator_model
+    out["faults"] = [_fault_to_dict(f) for f in scenario.faults]
+    out["sensors"] = {"noise_std": {k: float(v) for k, v in scenario.sensors.noise_std.items()}}
+    out["departure"] = {
+        f.name: float(getattr(scenario.departure, f.name))
+        for f in dataclass_fields(DepartureLimits)
+    }
+    return out
+
+
+def _segment_to_dict(seg: ReferenceSegment, amplitude_key: str) -> dict[str, Any]:
+    out: dict[str, Any] = {
+        "type": seg.type,
+        "start_s": float(seg.start_s),
+        amplitude_key: float(seg.amplitude),
+    }
+    required, optional = _SEGMENT_KEYS[seg.type]
+    for key in (*required, *optional):
+        value = getattr(seg, key)
+        if value is not None:
+            out[key] = float(value)
+    return out
+
+
+def _fault_to_dict(spec: FaultSpec) -> dict[str, Any]:
+    engine = spec.actuator.startswith("engine_")
+    spelled = _ENGINE_SUFFIX if engine else _SURFACE_SUFFIX
+    out: dict[str, Any] = {
+        "actuator": spec.actuator,
+        "type": spec.type,
+        "onset_s": float(spec.onset_s),
+    }
+    if spec.end_s is not None:
+        out["end_s"] = float(spec.end_s)
+    if spec.type == "gain_bias":
+        out["gain"] = float(spec.gain)
+        out[spelled["bias"]] = float(spec.bias)
+        out["shape"] = spec.shape
+        if spec.shape == "ramp":
+            out["ramp_s"] = float(spec.ramp_s)
+    elif spec.type == "hardover":
+        out["direction"] = int(spec.direction)
+    elif spec.type == "runaway":
+        out[spelled["rate"]] = float(spec.rate_per_s)
+    return out
+
+
+def write_scenario_yaml(scenario: Scenario, path: str | Path) -> None:
+    """Write the resolved scenario (see :func:`scenario_to_dict`) as YAML to ``path``."""
+    header = f"# Resolved scenario (every default written); read from {scenario.source}\n"
+    body = yaml.safe_dump(scenario_to_dict(scenario), sort_keys=False, default_flow_style=None)
+    Path(path).write_text(header + body, encoding="utf-8")
+
+
+def scenario_summary(scenario: Scenario) -> str:
+    """One line describing a scenario, for ``ftac validate``."""
+    noise = "noise on" if any(v > 0 for v in scenario.sensors.noise_std.values()) else "no noise"
+    n_faults = len(scenario.faults)
+    unc = f"{len(scenario.uncertainty)} perturbed parameters" if scenario.uncertainty else "nominal"
+    return (
+        f"{scenario.name}: {scenario.duration_s:g} s at {scenario.rate_hz:g} Hz on "
+        f"{scenario.plant}, controllers {', '.join(scenario.controllers)}; "
+        f"{n_faults} actuator fault{'s' if n_faults != 1 else ''}, {unc}, "
+        f"{scenario.actuator_model} actuators, {noise}, seed {scenario.seed}"
+    )

@@ -1,0 +1,50 @@
+# Paper Scenario II (Table II): model mismatch (Factor 1) + actuator faults (Factor 2) + sensor
+# noise (Factor 3), SCFNN only (paper Figs. 11-14; peak pitch error about 0.26 deg).
+#
+# Command profile, Factor 1 and Factor 2 exactly as in paper_scenario_1.yaml (see its comments for
+# the choice of signs and why the faulty aircraft stays trimmable).
+#
+# Factor 3: white noise of mean 0 and variance 0.01 on each measurement channel, i.e. a standard
+# deviation of 0.1 in the channel's unit (deg, deg/s, m/s, m). Seeded: the same seed gives the
+# same noise.
+name: paper_scenario_2
+description: >-
+  Paper Scenario II: Scenario I (Factors 1 and 2) plus sensor noise of standard deviation 0.1 on
+  every channel (Factor 3); SCFNN only.
+duration_s: 30
+rate_hz: 100
+plant: reduced
+controller: scfnn
+seed: 0
+
+initial:
+  altitude_m: 7000
+  airspeed_mps: 230
+  flight_path_deg: 0
+
+reference:
+  theta:
+    - {type: step, start_s: 1.0, amplitude_deg: 2.0}
+  airspeed: []            # held at the trim speed
+  prefilter: {natural_frequency_radps: 1.5, damping: 1.0}
+
+uncertainty:              # Factor 1 (Eq. 17), on the plant only
+  mass_pct: 20
+  iyy_pct: 20
+  chord_pct: -20
+  dynamic_pressure_pct: -20
+  area_pct: -20
+
+actuators: ideal
+
+faults:                   # Factor 2 (Eqs. 69-70)
+  - {actuator: elevators, type: gain_bias, onset_s: 7.0, gain: 0.0, bias_deg: 6.0}
+  - {actuator: stabilizer, type: gain_bias, onset_s: 7.0, gain: 0.5, bias_deg: 2.0}
+
+sensors:                  # Factor 3
+  noise_std:
+    theta_deg: 0.1
+    q_degps: 0.1
+    airspeed_mps: 0.1
+    alpha_deg: 0.1
+    altitude_m: 0.1

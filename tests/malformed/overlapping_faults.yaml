@@ -1,0 +1,8 @@
+name: broken
+duration_s: 30
+rate_hz: 100
+controller: fixed_smc
+initial: {altitude_m: 7000, airspeed_mps: 230}
+faults:
+  - {actuator: elevators, type: stuck, onset_s: 5}
+  - {actuator: elevator_inner, type: float, onset_s: 10}

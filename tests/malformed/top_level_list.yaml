@@ -1,0 +1,2 @@
+- name: broken
+- duration_s: 30
