@@ -1,0 +1,286 @@
+"""Incremental nonlinear dynamic inversion (INDI) of pitch rate and airspeed.
+
+INDI inverts only the control effectiveness and measures everything else. With ``x = [q, V]``
+and ``x_dot = f(x) + g0(x) u``, one sample later ``x_dot ~ x_dot_0 + g0 (u - u_0)``, where
+``x_dot_0`` and ``u_0`` are the current (filtered) acceleration and actuator position. Asking for
+a virtual control ``nu`` gives the increment::
+
+    u = u_0 + g0^+ (nu - x_dot_0)
+
+so the model's ``f(x)`` (and any error in it, or a fault's moment) never enters: it is already
+in the measured acceleration. (Sieberling, Chu and Mulder, "Robust flight control using
+incremental nonlinear dynamic inversion and angular acceleration prediction", J. Guidance
+Control Dyn. 33(6), 2010; Smeur, Chu and de Croon, J. Guidance Control Dyn. 39(3), 2016.)
+
+Here:
+
+* **Outer pitch loop** (:class:`ftac.pitch_loop.PitchLoop`, shared with the sliding-mode
+  controllers): ``q_d = theta_dot_d + k_theta (theta_d - theta)`` and its derivative.
+* **Virtual controls**: ``nu_q = q_d_dot + k_q (q_d - q)`` [rad/s^2],
+  ``nu_V = V_dot_d + k_V (V_d - V)`` [m/s^2].
+* **Acceleration estimates** ``q_dot_0``, ``V_dot_0``: the measured ``q`` and ``V`` through a
+  second-order low-pass whose state carries the filtered rate
+  (:class:`ftac.filters.SecondOrderLowPass`). The surface positions (``Measurement.actuators``)
+  go through the *pitch* filter and the thrust through the *speed* filter, so each increment is
+  taken from a position delayed exactly as its acceleration estimate is.
+  The speed filter is slower because differentiating a noisy airspeed (0.1 m/s, paper Factor 3)
+  at a high bandwidth would turn into tens of kN of thrust noise.
+* **Effectiveness and allocation**: ``g0`` of the nominal model at the measured state
+  (:func:`aircraft.reduced_model.control_affine_scalar`), the weighted pseudo-inverse of
+  :mod:`ftac.allocation` about the filtered positions, clipped to the position limits.
+
+Because the increment starts from the measured positions, a jammed surface's position is part of
+``u_0`` and its missing effect appears in the measured acceleration; the remaining surfaces take
+up the demand. The null space of ``g0`` (two dimensions for four actuators) is otherwise left
+neutral by pure increments (closed-loop poles at z = 1: the split between surfaces would wander).
+A slow pull of the allocation's preferred point towards the trim distribution,
+``u_pref = u_0 + (dt / tau_null) (u_trim - u_0)``, steers it; the allocator removes the pull's
+moment-producing part (``u = u_0 + g0^+ (nu - x_dot_0) + (dt / tau_null) N (u_trim - u_0)`` with
+``N = I - g0^+ g0``), so it costs the healthy aircraft nothing. With a jammed surface it
+leaves a steady attitude error of order ``dt / tau_null`` (about 0.001 deg for an elevator jammed
+6 deg away from trim with the defaults).
+
+Tuning (fault-free nominal reduced model, 7000 m, 230 m/s) and margins: ``docs/baselines.md``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from aircraft.b747_params import B747Params
+from aircraft.errors import FtacError
+from aircraft.reduced_model import control_affine_scalar, pack_params
+from aircraft.trim_point import TrimPoint
+from ftac.allocation import Allocator, controller_limits, weights_from_limits
+from ftac.controller import Command, Measurement, nan_diagnostics
+from ftac.filters import SecondOrderLowPass
+from ftac.pitch_loop import PitchLoop
+
+__all__ = ["INDIController"]
+
+# Columns of INDIController.state_ (rows: filtered value, filtered rate).
+_COL_Q = 0  # pitch rate, rad/s (pitch filter)
+_COL_SURF = slice(1, 4)  # elevator_inner, elevator_outer, stabilizer, deg (pitch filter)
+_COL_V = 4  # true airspeed, m/s (speed filter)
+_COL_T = 5  # thrust per engine, N (speed filter)
+_PITCH_COLS = slice(0, 4)
+_SPEED_COLS = slice(4, 6)
+
+_OPTIONS: tuple[str, ...] = (
+    "params",
+    "k_theta_per_s",
+    "k_q_per_s",
+    "k_v_per_s",
+    "pitch_filter_natural_frequency_radps",
+    "pitch_filter_damping",
+    "speed_filter_natural_frequency_radps",
+    "speed_filter_damping",
+    "q_limit_radps",
+    "null_space_time_constant_s",
+    "increment_source",
+)
+_INCREMENT_SOURCES: tuple[str, ...] = ("measured", "commanded")
+
+
+class INDIController:
+    """INDI of ``[q, V]`` with the shared outer pitch loop and allocation.
+
+    Parameters
+    ----------
+    dt_s : float
+        Control period, s.
+    params : B747Params, optional
+        Nominal design model for ``g0`` (default :class:`B747Params`).
+    k_theta_per_s : float
+        Outer attitude-loop gain, 1/s.
+    k_q_per_s : float
+        Pitch-rate error gain of the virtual control, 1/s.
+    k_v_per_s : float
+        Airspeed error gain of the virtual control, 1/s.
+    pitch_filter_natural_frequency_radps, pitch_filter_damping : float
+        Second-order filter on ``q`` and the surface positions (rad/s, -).
+    speed_filter_natural_frequency_radps, speed_filter_damping : float
+        Second-order filter on ``V`` and the thrust (rad/s, -).
+    q_limit_radps : float
+        Limit on the pitch-rate demand, rad/s (``inf``: none).
+    null_space_time_constant_s : float
+        Time constant of the pull of the surface split towards trim, s (``inf``: no pull).
+    increment_source : {"measured", "commanded"}
+        Where ``u_0`` comes from: the measured actuator positions (default, the classical
+        INDI), or the controller's own previous commands through the same filters. The second
+        keeps integrating when an actuator does not follow its command (a gain or bias fault
+        between command and position), at the price of winding a jammed surface's command up
+        to its limit.
+
+    Attributes
+    ----------
+    state_ : ndarray, shape (3, 6)
+        The whole dynamic state: rows 0-1 the two filters (filtered values, filtered rates),
+        row 2 the previous command (actuator columns; zero in the q and V columns); columns
+        ``[q rad/s, elevator_inner deg, elevator_outer deg, stabilizer deg, V m/s,
+        thrust N per engine]``.
+    trim_ : TrimPoint
+        The condition of the last reset.
+    """
+
+    name = "indi"
+
+    def __init__(
+        self,
+        dt_s: float,
+        *,
+        params: B747Params | None = None,
+        k_theta_per_s: float = 1.0,
+        k_q_per_s: float = 4.0,
+        k_v_per_s: float = 0.5,
+        pitch_filter_natural_frequency_radps: float = 20.0,
+        pitch_filter_damping: float = 0.8,
+        speed_filter_natural_frequency_radps: float = 4.0,
+        speed_filter_damping: float = 1.0,
+        q_limit_radps: float = math.radians(5.0),
+        null_space_time_constant_s: float = 20.0,
+        increment_source: str = "measured",
+        **unknown: Any,
+    ) -> None:
+        if unknown:
+            bad = sorted(unknown)[0]
+            raise FtacError(
+                f"controller 'indi': unknown option {bad!r} (known: {', '.join(_OPTIONS)})"
+            )
+        if not (isinstance(dt_s, int | float) and math.isfinite(dt_s) and dt_s > 0.0):
+            raise FtacError(f"controller 'indi': dt_s must be a positive number, got {dt_s!r}")
+        positive = {
+            "k_theta_per_s": k_theta_per_s,
+            "k_q_per_s": k_q_per_s,
+            "k_v_per_s": k_v_per_s,
+            "pitch_filter_natural_frequency_radps": pitch_filter_natural_frequency_radps,
+            "pitch_filter_damping": pitch_filter_damping,
+            "speed_filter_natural_frequency_radps": speed_filter_natural_frequency_radps,
+            "speed_filter_damping": speed_filter_damping,
+            "q_limit_radps": q_limit_radps,
+            "null_space_time_constant_s": null_space_time_constant_s,
+        }
+        for field, value in positive.items():
+            if not (isinstance(value, int | float) and value > 0.0 and not math.isnan(value)):
+                raise FtacError(
+                    f"controller 'indi': option {field} must be a positive number, got {value!r}"
+                )
+        if increment_source not in _INCREMENT_SOURCES:
+            raise FtacError(
+                f"controller 'indi': option increment_source must be one of "
+                f"{', '.join(_INCREMENT_SOURCES)}, got {increment_source!r}"
+            )
+        if params is not None and not isinstance(params, B747Params):
+            raise FtacError(
+                "controller 'indi': option params must be a B747Params, "
+                f"got {type(params).__name__}"
+            )
+        self.dt_s = float(dt_s)
+        self.params = params
+        self.k_theta_per_s = float(k_theta_per_s)
+        self.k_q_per_s = float(k_q_per_s)
+        self.k_v_per_s = float(k_v_per_s)
+        self.pitch_filter_natural_frequency_radps = float(pitch_filter_natural_frequency_radps)
+        self.pitch_filter_damping = float(pitch_filter_damping)
+        self.speed_filter_natural_frequency_radps = float(speed_filter_natural_frequency_radps)
+        self.speed_filter_damping = float(speed_filter_damping)
+        self.q_limit_radps = float(q_limit_radps)
+        self.null_space_time_constant_s = float(null_space_time_constant_s)
+        self.increment_source = increment_source
+
+    # ------------------------------------------------------------------ Controller protocol
+    def reset(self, trim: TrimPoint, t0_s: float = 0.0) -> None:
+        """Forget all state; both filters at rest on the trim values."""
+        params = self.params if self.params is not None else B747Params()
+        self.params_packed_ = pack_params(params)
+        self.pitch_loop_ = PitchLoop(self.k_theta_per_s, self.q_limit_radps)
+        self.pitch_filter_ = SecondOrderLowPass(
+            self.pitch_filter_natural_frequency_radps, self.pitch_filter_damping, self.dt_s
+        )
+        self.speed_filter_ = SecondOrderLowPass(
+            self.speed_filter_natural_frequency_radps, self.speed_filter_damping, self.dt_s
+        )
+        lower, upper = controller_limits()
+        self.allocator_ = Allocator(weights_from_limits(lower, upper), lower, upper)
+        self.trim_ = trim
+        self.t0_s_ = float(t0_s)
+        u = trim.controls
+        self.state_ = np.zeros((3, 6))
+        self.state_[0, _COL_SURF] = u[0:3]
+        self.state_[0, _COL_V] = trim.airspeed_mps
+        self.state_[0, _COL_T] = u[3]
+        self.state_[2, _COL_SURF] = u[0:3]
+        self.state_[2, _COL_T] = u[3]
+        self.trim_controls_ = [float(c) for c in u]
+        self.null_pull_ = min(self.dt_s / self.null_space_time_constant_s, 1.0)
+        self.q_cmd_radps_ = 0.0
+        self.saturated_ = False
+
+    def step(self, t_s: float, measurement: Measurement, command: Command) -> np.ndarray:
+        """One control period.
+
+        Parameters
+        ----------
+        t_s : float
+            Time, s (unused: the law is time-invariant).
+        measurement : Measurement
+            Sensed state and actuator positions ``[deg, deg, deg, N per engine]``.
+        command : Command
+            Prefiltered attitude and airspeed reference with derivatives.
+
+        Returns
+        -------
+        ndarray, shape (4,)
+            ``[elevator_inner deg, elevator_outer deg, stabilizer deg, thrust N per engine]``.
+        """
+        m = measurement
+        s = self.state_
+        if self.increment_source == "measured":
+            act = np.asarray(m.actuators, dtype=float)
+        else:
+            act = np.array([s[2, 1], s[2, 2], s[2, 3], s[2, _COL_T]])
+        s[:2, _PITCH_COLS] = self.pitch_filter_.step(
+            s[:2, _PITCH_COLS], np.array([m.q_radps, act[0], act[1], act[2]])
+        )
+        s[:2, _SPEED_COLS] = self.speed_filter_.step(
+            s[:2, _SPEED_COLS], np.array([m.airspeed_mps, act[3]])
+        )
+        q_dot_est = s[1, _COL_Q]
+        v_dot_est = s[1, _COL_V]
+        u_filtered = [s[0, 1], s[0, 2], s[0, 3], s[0, _COL_T]]
+
+        q_d, q_d_dot = self.pitch_loop_.q_command(m.theta_rad, m.q_radps, command)
+        nu_q = q_d_dot + self.k_q_per_s * (q_d - m.q_radps)
+        nu_v = command.airspeed_dot_mps2 + self.k_v_per_s * (command.airspeed_mps - m.airspeed_mps)
+
+        g = control_affine_scalar(
+            m.airspeed_mps, m.alpha_rad, m.q_radps, m.theta_rad, m.altitude_m,
+            self.params_packed_,
+        )  # fmt: skip
+        if not math.isfinite(g[2]):
+            raise FtacError(
+                f"controller 'indi': measurement airspeed_mps={m.airspeed_mps} leaves the model"
+            )
+        g_row_q = [g[2], g[3], g[4], g[5]]
+        g_row_v = [g[6], g[7], g[8], g[9]]
+        # Demand the increment about the filtered positions: g0 u = g0 u_0 + (nu - x_dot_0).
+        v_q = nu_q - q_dot_est + sum(gi * ui for gi, ui in zip(g_row_q, u_filtered, strict=True))
+        v_v = nu_v - v_dot_est + sum(gi * ui for gi, ui in zip(g_row_v, u_filtered, strict=True))
+        beta = self.null_pull_
+        u_pref = [
+            uf + beta * (ut - uf) for uf, ut in zip(u_filtered, self.trim_controls_, strict=True)
+        ]
+        u = self.allocator_.allocate(g_row_q, g_row_v, v_q, v_v, u_pref)
+        self.saturated_ = self.allocator_.saturated_
+        s[2, 1], s[2, 2], s[2, 3], s[2, _COL_T] = u
+        self.q_cmd_radps_ = q_d
+        return np.array(u)
+
+    def diagnostics(self) -> dict[str, float]:
+        """DIAGNOSTIC_NAMES: only ``q_cmd_radps`` applies; everything else is NaN."""
+        d = nan_diagnostics()
+        d["q_cmd_radps"] = float(self.q_cmd_radps_)
+        return d

@@ -1,0 +1,190 @@
+"""INDI baseline: closed-loop tracking on the nominal reduced model, signs, the increment law,
+state isolation, options and margins."""
+
+import copy
+import math
+
+import numpy as np
+import pytest
+from _baseline_loop import measurement, step_metrics, step_response, trim_7000_230
+
+from aircraft.b747_params import B747Params
+from aircraft.errors import FtacError
+from aircraft.reduced_model import control_affine
+from ftac.controller import DIAGNOSTIC_NAMES, Command, Controller
+from ftac.indi import INDIController
+from ftac.registry import make_controller
+
+DT = 0.01
+
+
+@pytest.fixture(scope="module")
+def trim():
+    return trim_7000_230()
+
+
+def hold(trim, **changes):
+    values = dict(
+        theta_rad=trim.theta_rad,
+        theta_dot_radps=0.0,
+        airspeed_mps=trim.airspeed_mps,
+        airspeed_dot_mps2=0.0,
+        theta_ddot_radps2=0.0,
+    )
+    values.update(changes)
+    return Command(**values)
+
+
+def test_registry_builds_a_controller():
+    c = make_controller("indi", dt_s=DT)
+    assert isinstance(c, INDIController)
+    assert isinstance(c, Controller)
+
+
+def test_prefiltered_pitch_step_is_tracked():
+    run = step_response(INDIController(dt_s=DT))
+    overshoot, settle, final = step_metrics(run)
+    # The 1.5 rad/s critically damped prefilter alone needs 3.9 s to enter the 2 % band.
+    assert overshoot < 1.0
+    assert settle < 5.0
+    assert abs(final) < 0.01
+    # Band on airspeed: the climb costs speed until thrust catches up.
+    assert np.max(np.abs(run["airspeed_mps"] - 230.0)) < 0.3
+    # Tracking error during the manoeuvre, deg.
+    assert np.max(np.abs(run["theta_deg"] - run["theta_cmd_deg"])) < 0.1
+
+
+def test_holds_trim_without_command(trim):
+    c = INDIController(dt_s=DT)
+    c.reset(trim)
+    for k in range(50):
+        u = c.step(k * DT, measurement(k * DT, trim.state, trim.controls), hold(trim))
+    np.testing.assert_allclose(u[:3], trim.controls[:3], atol=1e-6)
+    assert u[3] == pytest.approx(trim.thrust_n_per_engine, rel=1e-6)
+
+
+def test_nose_up_error_gives_nose_up_surfaces(trim):
+    c = INDIController(dt_s=DT)
+    c.reset(trim)
+    u = c.step(0.0, measurement(0.0, trim.state, trim.controls),
+               hold(trim, theta_rad=trim.theta_rad + math.radians(1.0)))  # fmt: skip
+    assert u[0] < trim.controls[0] and u[1] < trim.controls[1]
+    assert u[2] < trim.controls[2]
+    assert c.diagnostics()["q_cmd_radps"] > 0.0
+
+
+def test_low_speed_gives_more_thrust(trim):
+    c = INDIController(dt_s=DT)
+    c.reset(trim)
+    x = trim.state.copy()
+    x[0] -= 2.0
+    u = c.step(0.0, measurement(0.0, x, trim.controls), hold(trim))
+    assert u[3] > trim.thrust_n_per_engine
+
+
+def test_increment_meets_the_virtual_control(trim):
+    # From rest at trim, one step's increment must satisfy g0 (u - u_trim) = nu - x_dot_0.
+    c = INDIController(dt_s=DT, null_space_time_constant_s=math.inf)
+    c.reset(trim)
+    dq = math.radians(0.5)
+    x = trim.state.copy()
+    x[2] = dq  # measured pitch rate 0.5 deg/s above the (zero) demand
+    u = c.step(0.0, measurement(0.0, x, trim.controls), hold(trim))
+    s = c.state_
+    nu_q = -c.k_theta_per_s * dq - c.k_q_per_s * dq  # q_d_dot = k_theta (0 - q), q_d = 0
+    expected = np.array([nu_q - s[1, 0], 0.0 - s[1, 4]])
+    # The filters see the new q for one sample only, so u_0 is still the trim position.
+    _, g0 = control_affine(x, B747Params())
+    np.testing.assert_allclose(g0 @ (u - trim.controls), expected, rtol=1e-9, atol=1e-12)
+
+
+def test_reset_makes_a_fresh_controller(trim):
+    used = INDIController(dt_s=DT)
+    used.reset(trim)
+    x = trim.state.copy()
+    x[3] += 0.01
+    for k in range(100):
+        used.step(k * DT, measurement(k * DT, x, trim.controls + 0.3), hold(trim))
+    used.reset(trim)
+    fresh = INDIController(dt_s=DT)
+    fresh.reset(trim)
+    np.testing.assert_array_equal(used.state_, fresh.state_)
+    m = measurement(0.0, x, trim.controls)
+    np.testing.assert_array_equal(used.step(0.0, m, hold(trim)), fresh.step(0.0, m, hold(trim)))
+
+
+def test_two_instances_share_nothing(trim):
+    a = INDIController(dt_s=DT)
+    b = INDIController(dt_s=DT)
+    a.reset(trim)
+    b.reset(trim)
+    before = b.state_.copy()
+    x = trim.state.copy()
+    x[0] += 3.0
+    for k in range(20):
+        a.step(k * DT, measurement(k * DT, x, trim.controls), hold(trim))
+    np.testing.assert_array_equal(b.state_, before)
+    assert not np.shares_memory(a.state_, b.state_)
+    assert a.allocator_ is not b.allocator_ and a.pitch_loop_ is not b.pitch_loop_
+
+
+def test_diagnostics_names(trim):
+    c = INDIController(dt_s=DT)
+    c.reset(trim)
+    c.step(0.0, measurement(0.0, trim.state, trim.controls), hold(trim))
+    d = c.diagnostics()
+    assert tuple(d) == DIAGNOSTIC_NAMES
+    assert math.isfinite(d["q_cmd_radps"])
+    assert all(math.isnan(v) for k, v in d.items() if k != "q_cmd_radps")
+
+
+def test_constructor_only_stores_parameters():
+    c = INDIController(dt_s=DT, k_q_per_s=3.0)
+    assert not [k for k in vars(c) if k.endswith("_")]
+    assert copy.deepcopy(c).k_q_per_s == 3.0
+
+
+@pytest.mark.parametrize(
+    ("options", "field"),
+    [
+        ({"k_qq": 1.0}, "k_qq"),
+        ({"k_q_per_s": -1.0}, "k_q_per_s"),
+        ({"increment_source": "guess"}, "increment_source"),
+        ({"params": {"mass_kg": 1.0}}, "params"),
+    ],
+)
+def test_bad_options_are_user_errors(options, field):
+    with pytest.raises(FtacError, match=field) as info:
+        make_controller("indi", dt_s=DT, **options)
+    assert "\n" not in str(info.value)
+
+
+def test_commanded_increments_track_too():
+    run = step_response(INDIController(dt_s=DT, increment_source="commanded"))
+    overshoot, settle, final = step_metrics(run)
+    assert overshoot < 1.0 and settle < 5.0 and abs(final) < 0.01
+
+
+def test_linearised_loops_are_stable_with_margins(trim):
+    from ftac.allocation import controller_limits, weighted_pseudo_inverse, weights_from_limits
+    from ftac.linear_analysis import (
+        ClosedLoopLinear,
+        broken_loop,
+        broken_loop_unstable_poles,
+        closed_loop_eigenvalues,
+        loop_margins,
+    )
+
+    params = B747Params()
+    system = ClosedLoopLinear.build(INDIController(dt_s=DT), trim, params)
+    assert np.max(np.abs(closed_loop_eigenvalues(system))) < 1.0
+    w = np.logspace(-3.5, math.log10(math.pi / DT), 2000)
+    w[-1] = math.pi / DT
+    _, g0 = control_affine(trim.state, params)
+    pitch = np.zeros(4)
+    pitch[:3] = weighted_pseudo_inverse(g0, weights_from_limits(*controller_limits()))[:3, 0]
+    for channels in (pitch, (3,)):
+        m = loop_margins(w, broken_loop(system, channels, w),
+                         broken_loop_unstable_poles(system, channels))  # fmt: skip
+        assert m.phase_margin_deg > 45.0
+        assert m.gain_margin_db > 6.0
