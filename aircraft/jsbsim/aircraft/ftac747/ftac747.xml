@@ -177,9 +177,11 @@
 
   <flight_control name="ftac747 flight control">
 
-    <!-- Eq. 17 uncertainty hooks (relative factors, 1 = nominal); the wing area is perturbed
-         through metrics/Sw-sqft directly. -->
-    <property value="1.0"> ftac/uncertainty/qbar-factor </property>
+    <!-- Eq. 17 uncertainty hooks (1 = nominal): force-factor = (1 + d_qbar)(1 + d_S) multiplies
+         every aerodynamic term; chord-factor = 1 + d_cbar multiplies the pitch moments (twice
+         the pitch damping terms, which also scale with cbar / 2V). metrics/Sw-sqft is left alone:
+         JSBSim's aero/cl-squared keeps the wing area read at load. -->
+    <property value="1.0"> ftac/uncertainty/force-factor </property>
     <property value="1.0"> ftac/uncertainty/chord-factor </property>
 
     <!-- 0: the throttles follow fcs/throttle-cmd-norm (JSBSim's trim drives them);
@@ -652,7 +654,7 @@
 
   <!--
     Aerodynamics. Every force term is qbar * S * C, every moment qbar * S * (cbar or b) * C;
-    each carries the Eq. 17 factors (ftac/uncertainty/qbar-factor; chord-factor on pitch moments
+    each carries the Eq. 17 factors (ftac/uncertainty/force-factor; chord-factor on pitch moments
     and, squared, on the pitch damping terms that scale with cbar / 2V).
     The package B747's single elevator (CL_de = 0.20 per rad, Cm_de = -1.30 ... -0.325 per rad
     from Mach 0 to 2, drag 0.055 per rad of |de|) is split equally between the inner and outer
@@ -667,7 +669,7 @@
         <product>
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <table>
             <independentVar> aero/alpha-rad </independentVar>
             <tableData>
@@ -682,11 +684,16 @@
       </function>
       <function name="aero/coefficient/CDi">
         <description> induced drag, 0.042 CL^2 [B747] </description>
+        <!-- aero/cl-squared is JSBSim's (lift / (qbar S))^2: it already contains the force
+             factor twice, so one division leaves the polar in the true CL times the factor. -->
         <product>
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
           <property> aero/cl-squared </property>
+          <quotient>
+            <value> 1.0 </value>
+            <property> ftac/uncertainty/force-factor </property>
+          </quotient>
           <value> 0.0420 </value>
         </product>
       </function>
@@ -695,7 +702,7 @@
         <product>
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <table>
             <independentVar> velocities/mach </independentVar>
             <tableData>
@@ -712,7 +719,7 @@
         <product>
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <table>
             <independentVar> aero/beta-rad </independentVar>
             <tableData>
@@ -730,7 +737,7 @@
         <product>
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> fcs/elevator-drag-deflection-rad </property>
           <value> 0.0275 </value>
         </product>
@@ -743,7 +750,7 @@
         <product>
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> aero/beta-rad </property>
           <value> -1.0000 </value>
         </product>
@@ -756,7 +763,7 @@
         <product>
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <table>
             <independentVar> aero/alpha-rad </independentVar>
             <tableData>
@@ -773,7 +780,7 @@
         <product>
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> ftac/uncertainty/chord-factor </property>
           <property> aero/ci2vel </property>
           <property> velocities/q-aero-rad_sec </property>
@@ -785,7 +792,7 @@
         <product>
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> ftac/uncertainty/chord-factor </property>
           <property> aero/ci2vel </property>
           <property> aero/alphadot-rad_sec </property>
@@ -797,7 +804,7 @@
         <product>
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> fcs/elevator-inner-pos-rad </property>
           <value> 0.10 </value>
         </product>
@@ -807,7 +814,7 @@
         <product>
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> fcs/elevator-outer-pos-rad </property>
           <value> 0.10 </value>
         </product>
@@ -817,7 +824,7 @@
         <product>
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> fcs/stabilizer-pos-rad </property>
           <value> 0.70 </value>
         </product>
@@ -831,7 +838,7 @@
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
           <property> metrics/bw-ft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> aero/beta-rad </property>
           <value> -0.1000 </value>
         </product>
@@ -842,7 +849,7 @@
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
           <property> metrics/bw-ft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> aero/bi2vel </property>
           <property> velocities/p-aero-rad_sec </property>
           <value> -0.4000 </value>
@@ -854,7 +861,7 @@
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
           <property> metrics/bw-ft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> aero/bi2vel </property>
           <property> velocities/r-aero-rad_sec </property>
           <value> 0.1500 </value>
@@ -866,7 +873,7 @@
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
           <property> metrics/bw-ft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> fcs/left-aileron-pos-rad </property>
           <table>
             <independentVar> velocities/mach </independentVar>
@@ -883,7 +890,7 @@
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
           <property> metrics/bw-ft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> fcs/rudder-pos-rad </property>
           <value> 0.0100 </value>
         </product>
@@ -897,7 +904,7 @@
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
           <property> metrics/cbarw-ft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> ftac/uncertainty/chord-factor </property>
           <property> aero/alpha-rad </property>
           <value> -0.7000 </value>
@@ -909,7 +916,7 @@
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
           <property> metrics/cbarw-ft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> ftac/uncertainty/chord-factor </property>
           <property> fcs/elevator-inner-pos-rad </property>
           <table>
@@ -927,7 +934,7 @@
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
           <property> metrics/cbarw-ft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> ftac/uncertainty/chord-factor </property>
           <property> fcs/elevator-outer-pos-rad </property>
           <table>
@@ -945,7 +952,7 @@
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
           <property> metrics/cbarw-ft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> ftac/uncertainty/chord-factor </property>
           <property> fcs/stabilizer-pos-rad </property>
           <value> -2.7 </value>
@@ -957,7 +964,7 @@
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
           <property> metrics/cbarw-ft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> ftac/uncertainty/chord-factor </property>
           <property> ftac/uncertainty/chord-factor </property>
           <property> aero/ci2vel </property>
@@ -971,7 +978,7 @@
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
           <property> metrics/cbarw-ft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> ftac/uncertainty/chord-factor </property>
           <property> ftac/uncertainty/chord-factor </property>
           <property> aero/ci2vel </property>
@@ -988,7 +995,7 @@
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
           <property> metrics/bw-ft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> aero/beta-rad </property>
           <value> 0.1200 </value>
         </product>
@@ -999,7 +1006,7 @@
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
           <property> metrics/bw-ft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> aero/bi2vel </property>
           <property> velocities/r-aero-rad_sec </property>
           <value> -0.1500 </value>
@@ -1011,7 +1018,7 @@
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
           <property> metrics/bw-ft </property>
-          <property> ftac/uncertainty/qbar-factor </property>
+          <property> ftac/uncertainty/force-factor </property>
           <property> fcs/rudder-pos-rad </property>
           <value> -0.1000 </value>
         </product>

@@ -1,0 +1,745 @@
+"""The JSBSim 6-DOF truth plant: the project's own 747 definition flown by JSBSim 1.3.
+
+Layout. ``aircraft/jsbsim`` is a JSBSim root: ``aircraft/jsbsim/aircraft/ftac747/ftac747.xml`` is
+the airframe. Its engines (``JT9D-3``) and the ``direct`` thruster are the installed ``jsbsim``
+package's own files, found by pointing JSBSim's engine path at ``<jsbsim package>/engine`` with
+``FGFDMExec.set_engine_path`` (nothing is copied into the project).
+
+What the plant does with the definition (property names are the definition's):
+
+* **Commands** go to ``ftac/cmd/*`` (surfaces in deg, thrust per engine in N). Each surface and
+  each engine has a fault stage ``u_F = gain * u + bias`` (Eq. 19) driven by
+  ``ftac/fault/<actuator>/gain|bias-*``, upstream of its JSBSim ``<actuator>``.
+* **Fault modes** map to JSBSim's own actuator malfunctions ``<base>/malfunction/fail_stuck``,
+  ``fail_hardover`` and ``fail_zero``. JSBSim's hardover goes to the ``<clipto>`` limit on the side
+  of the sign of the actuator's input (negative input: lower limit, else upper), so the plant
+  sets the fault stage to ``gain 0, bias +1`` or ``-1`` while a hardover is active. The flags
+  persist across a JSBSim reset, so :meth:`JSBSimPlant.reset` clears them.
+  Engines: STUCK holds the throttle, HARDOVER_POS drives it to full, HARDOVER_NEG to idle
+  (``fail_zero``: the throttle's lower stop), FLOAT and an engine loss (``gain 0, bias <= 0``) stop
+  the engine (JSBSim's ``seized`` flag): zero thrust at once, position reads 0.
+* **Actuator models.** ``realistic``: the surfaces' lag, rate limit and travel of
+  :mod:`aircraft.actuator_limits`. ``ideal`` (the paper): no lag, no rate limit, no travel
+  limit (+/-90 deg) except that a hardover still goes to the real stop. In ``realistic`` a
+  hardover or a float (fail_zero) moves through the lag and at the rate limit. JSBSim cannot
+  remove an engine's spool dynamics, so thrust lags its demand in both models: measured at
+  7000 m, 230 m/s, a +5 kN step near cruise power is 90 % done within one 10 ms step, idle to
+  full takes 7.7 s to 90 %. The engines' limits are their own (idle .. military thrust at the
+  flight condition, about 2.2 .. 103 kN there), not the table's.
+* **Thrust.** Commanded thrust per engine is turned into a throttle by the inverse of the engine
+  model's steady thrust map, ``T = I + (Tmil - I) M x^2`` with the engine file's own
+  ``IdleThrust`` and ``MilThrust`` lookups (evaluated by JSBSim at the current Mach and density
+  altitude), times a calibration factor per engine measured after every trim (steady thrust
+  over the map's prediction at the trimmed throttle; it comes out 1 to within 1e-6).
+* **Trim** is JSBSim's own longitudinal trim (throttles, alpha, ``fcs/pitch-trim-cmd-norm``, which
+  the definition routes to the stabilizer), with the elevators held at the condition's
+  ``elevator_deg``. After trim the stabilizer's trimmed angle moves into its command, pitch
+  trim goes back to 0, and the throttles switch from the trim's ``fcs/throttle-cmd-norm`` to the
+  thrust demands, without a jump.
+* **Lateral-directional hold** (in the definition): wings level and a yaw damper.
+* **Reset** trims the plant as it is, uncertainty included (it starts at its own trim).
+* **Rates.** JSBSim integrates at ``dt_s / k`` with ``k`` the smallest integer giving at least
+  120 Hz (JSBSim's customary rate): a 120 Hz loop runs JSBSim at 120 Hz (``k = 1``), 100 Hz at
+  200 Hz (``k = 2``). A command written before a step acts on the forces of that step's first
+  JSBSim frame, so it shows in the state one frame later (JSBSim integrates first, then
+  evaluates forces).
+* **Uncertainty (Eq. 17)**, all five keys: ``mass`` and ``iyy`` through the definition's
+  point masses (a ballast at the CG, and a fore/aft pair 100 ft from the CG that carries half of
+  the nominal Iyy; Iyy changes move Izz by the same amount); ``area`` and ``dynamic_pressure``
+  through one factor on every aerodynamic term, ``chord`` through a factor on the pitch moments
+  (squared on the pitch damping terms, which scale with cbar / 2V). Supported range: mass and
+  Iyy -50 % .. +100 %, the others -90 % .. +100 %.
+
+The console stays clean: ``JSBSIM_DEBUG=0`` is set (unless already set) before the first
+instance and JSBSim's log records go to a quiet logger, which keeps the last few for error
+messages. Every property the plant reads or writes is checked at load (a misspelt write would
+silently create a new property). Instances hold a JSBSim object and do not pickle; build one
+per process.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections import deque
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+from aircraft.actuator_limits import ACTUATOR_LIMITS
+from aircraft.errors import FtacError
+from aircraft.trim_point import TrimError, TrimPoint
+from cosim.plant import (
+    ACTUATOR_NAMES,
+    MODE_FLOAT,
+    MODE_HARDOVER_NEG,
+    MODE_HARDOVER_POS,
+    MODE_NORMAL,
+    MODE_STUCK,
+    N_ACTUATORS,
+    FaultState,
+    FlightCondition,
+    PlantOutput,
+)
+
+os.environ.setdefault("JSBSIM_DEBUG", "0")  # must precede the first FGFDMExec
+
+import jsbsim  # after JSBSIM_DEBUG is set
+
+__all__ = [
+    "AIRCRAFT_NAME",
+    "AIRSPEED_RANGE_MPS",
+    "ALTITUDE_RANGE_M",
+    "FLIGHT_PATH_RANGE_RAD",
+    "JSBSIM_MIN_RATE_HZ",
+    "JSBSIM_ROOT",
+    "SUPPORTED_UNCERTAINTY",
+    "JSBSimPlant",
+    "engine_path",
+    "jsbsim_substeps",
+    "trim_jsbsim",
+]
+
+JSBSIM_ROOT: Path = Path(__file__).resolve().parent.parent / "aircraft" / "jsbsim"
+AIRCRAFT_NAME = "ftac747"
+JSBSIM_MIN_RATE_HZ = 120.0
+
+# The envelope over which trim is validated (tests/test_jsbsim_plant.py grid); outside it
+# reset() and trim_jsbsim() raise TrimError.
+ALTITUDE_RANGE_M = (3000.0, 11000.0)
+AIRSPEED_RANGE_MPS = (180.0, 260.0)
+FLIGHT_PATH_RANGE_RAD = (math.radians(-10.0), math.radians(10.0))
+
+# Relative perturbation allowed per Eq. 17 key (lower, upper); see the module docstring.
+SUPPORTED_UNCERTAINTY: Mapping[str, tuple[float, float]] = {
+    "mass": (-0.5, 1.0),
+    "iyy": (-0.5, 1.0),
+    "area": (-0.9, 1.0),
+    "chord": (-0.9, 1.0),
+    "dynamic_pressure": (-0.9, 1.0),
+}
+
+_FT = 0.3048  # m per ft (exact)
+_LBF = 4.4482216152605  # N per lbf (exact)
+_SLUG_FT2 = 1.3558179483314004  # kg m^2 per slug ft^2
+_G_FTPS2 = 32.174049  # JSBSim's lbm-to-slug factor
+_IDEAL_TRAVEL_DEG = 90.0  # "no limit" travel of the ideal actuators
+_IDLE_N1_PCT = 30.0  # JT9D-3.xml <idlen1>
+_IDLE_N2_PCT = 60.0  # JT9D-3.xml <idlen2>
+
+# Names in the definition of the three pitch surfaces, in ACTUATOR_NAMES order.
+_SURFACES = ("elevator-inner", "elevator-outer", "stabilizer")
+_N_SURF = len(_SURFACES)
+_N_ENG = 4
+
+
+def engine_path() -> str:
+    """Directory of the installed ``jsbsim`` package's engine files (``JT9D-3.xml``, ...)."""
+    return str(Path(jsbsim.get_default_root_dir()) / "engine")
+
+
+def jsbsim_substeps(dt_s: float) -> int:
+    """JSBSim frames per loop step: the smallest ``k`` with ``k / dt_s >= 120 Hz``."""
+    return max(1, math.ceil(dt_s * JSBSIM_MIN_RATE_HZ - 1e-9))
+
+
+class _QuietLogger(jsbsim.FGLogger):
+    """Swallows JSBSim's log records, keeping the last few for error messages."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.records: deque[str] = deque(maxlen=8)
+        self._parts: list[str] = []
+
+    def set_level(self, level) -> None:
+        self._parts = []
+
+    def file_location(self, filename: str, line: int) -> None:
+        self._parts.append(f"{filename}:{line}: ")
+
+    def message(self, message: str) -> None:
+        self._parts.append(message)
+
+    def format(self, format) -> None:
+        pass
+
+    def flush(self) -> None:
+        text = " ".join("".join(self._parts).split())
+        if text:
+            self.records.append(text)
+        self._parts = []
+
+    def last(self) -> str:
+        return self.records[-1] if self.records else "no message from JSBSim"
+
+
+def _install_quiet_logger() -> _QuietLogger:
+    # JSBSim's logger is per thread; install one per thread, once.
+    current = jsbsim.get_logger()
+    if isinstance(current, _QuietLogger):
+        return current
+    logger = _QuietLogger()
+    jsbsim.set_logger(logger)
+    return logger
+
+
+def _check_uncertainty(uncertainty: Mapping[str, float] | None) -> dict[str, float]:
+    if not uncertainty:
+        return {}
+    checked: dict[str, float] = {}
+    for key, value in uncertainty.items():
+        if key not in SUPPORTED_UNCERTAINTY:
+            known = ", ".join(SUPPORTED_UNCERTAINTY)
+            raise FtacError(
+                f"uncertainty key {key!r}: not supported by the jsbsim plant (supported: {known})"
+            )
+        lo, hi = SUPPORTED_UNCERTAINTY[key]
+        v = float(value)
+        if not (lo <= v <= hi) or not math.isfinite(v):
+            raise FtacError(
+                f"uncertainty key {key!r}: {v:g} outside the jsbsim plant's range [{lo:g}, {hi:g}]"
+            )
+        checked[key] = v
+    return checked
+
+
+class JSBSimPlant:
+    """The project's 747 on JSBSim, behind the :class:`cosim.plant.Plant` contract.
+
+    Parameters
+    ----------
+    dt_s : float
+        Loop (control) period in seconds, in (0, 0.1]. JSBSim runs :func:`jsbsim_substeps`
+        frames of ``dt_s / k`` per step.
+    actuator_model : {"ideal", "realistic"}
+        ``ideal``: no lag, rate or travel limits on the surfaces (the paper);
+        ``realistic``: those of :mod:`aircraft.actuator_limits`. Engine spool is always modelled.
+    uncertainty : mapping of str to float, optional
+        Eq. 17 relative perturbations of the plant: keys of :data:`SUPPORTED_UNCERTAINTY`.
+
+    Notes
+    -----
+    Build the plant, then call :meth:`reset` before the first :meth:`step`.
+    """
+
+    name = "jsbsim"
+
+    def __init__(
+        self,
+        dt_s: float,
+        actuator_model: str = "ideal",
+        uncertainty: Mapping[str, float] | None = None,
+    ) -> None:
+        dt_s = float(dt_s)
+        if not (0.0 < dt_s <= 0.1) or not math.isfinite(dt_s):
+            raise FtacError(f"dt_s: {dt_s:g} s must be in (0, 0.1] for the jsbsim plant")
+        if actuator_model not in ("ideal", "realistic"):
+            raise FtacError(
+                f"actuator_model: {actuator_model!r} is not one of 'ideal', 'realistic'"
+            )
+        self.dt_s = dt_s
+        self.actuator_model = actuator_model
+        self.uncertainty = _check_uncertainty(uncertainty)
+        self.substeps_ = jsbsim_substeps(dt_s)
+        self.jsbsim_dt_s_ = dt_s / self.substeps_
+        self._logger = _install_quiet_logger()
+        self._fdm: jsbsim.FGFDMExec | None = None
+        self._load()
+        self.trim_: TrimPoint | None = None
+
+    # ------------------------------------------------------------------ loading
+
+    def _load(self) -> None:
+        fdm = jsbsim.FGFDMExec(str(JSBSIM_ROOT))
+        fdm.set_engine_path(engine_path())
+        # Before loading: the FCS components (lags, rate limits) take their time step then.
+        fdm.set_dt(self.jsbsim_dt_s_)
+        try:
+            ok = fdm.load_model(AIRCRAFT_NAME)
+        except jsbsim.BaseError as exc:  # malformed definition
+            raise FtacError(f"{self._xml_path()}: JSBSim could not load it: {exc}") from None
+        if not ok:
+            raise FtacError(f"{self._xml_path()}: JSBSim could not load it: {self._logger.last()}")
+        self._fdm = fdm
+        self._bind()
+        self._write("ftac/actuators/model", 0.0 if self.actuator_model == "ideal" else 1.0)
+        # One initialisation evaluates the mass properties, whose nominal values the
+        # uncertainty is relative to.
+        fdm.run_ic()
+        self._iyy_nominal_slugft2 = self._read("inertia/iyy-slugs_ft2")
+        self._weight_nominal_lbf = self._read("inertia/mass-slugs") * _G_FTPS2
+
+    @staticmethod
+    def _xml_path() -> Path:
+        return JSBSIM_ROOT / "aircraft" / AIRCRAFT_NAME / f"{AIRCRAFT_NAME}.xml"
+
+    def _node(self, name: str):
+        node = self._fdm.get_property_manager().get_node(name, False)
+        if node is None:
+            raise FtacError(f"{self._xml_path()}: property {name!r}: not defined by the aircraft")
+        return node
+
+    def _write(self, name: str, value: float) -> None:
+        self._node(name).set_double_value(float(value))
+
+    def _read(self, name: str) -> float:
+        return self._node(name).get_double_value()
+
+    def _bind(self) -> None:
+        """Look up (once) every property node the plant uses; a missing one is an error."""
+        n = self._node
+        self._cmd_nodes = [n(f"ftac/cmd/{s}-deg") for s in _SURFACES] + [
+            n(f"ftac/cmd/engine-{k}-thrust-n") for k in range(1, _N_ENG + 1)
+        ]
+        self._gain_nodes = [n(f"ftac/fault/{s}/gain") for s in _SURFACES] + [
+            n(f"ftac/fault/engine-{k}/gain") for k in range(1, _N_ENG + 1)
+        ]
+        self._bias_nodes = [n(f"ftac/fault/{s}/bias-deg") for s in _SURFACES] + [
+            n(f"ftac/fault/engine-{k}/bias-n") for k in range(1, _N_ENG + 1)
+        ]
+        variant = self.actuator_model
+        bases = [f"fcs/{s}-actuator-{variant}" for s in _SURFACES] + [
+            f"fcs/throttle-{k}-actuator" for k in range(1, _N_ENG + 1)
+        ]
+        all_bases = [
+            f"fcs/{s}-actuator-{v}" for s in _SURFACES for v in ("ideal", "realistic")
+        ] + bases[_N_SURF:]
+        self._fail_nodes = [
+            (
+                n(f"{b}/malfunction/fail_stuck"),
+                n(f"{b}/malfunction/fail_hardover"),
+                n(f"{b}/malfunction/fail_zero"),
+            )
+            for b in bases
+        ]
+        self._all_fail_nodes = [
+            n(f"{b}/malfunction/{f}")
+            for b in all_bases
+            for f in ("fail_stuck", "fail_hardover", "fail_zero")
+        ]
+        self._saturated_nodes = [n(f"{b}/saturated") for b in bases]
+        self._ideal_clip_nodes = [
+            (n(f"ftac/actuators/{s}/ideal-min-deg"), n(f"ftac/actuators/{s}/ideal-max-deg"))
+            for s in _SURFACES
+        ]
+        self._pos_nodes = [n(f"fcs/{s}-pos-deg") for s in _SURFACES]
+        self._thrust_nodes = [n(f"propulsion/engine[{i}]/thrust-lbs") for i in range(_N_ENG)]
+        self._throttle_pos_nodes = [n(f"fcs/throttle-pos-norm[{i}]") for i in range(_N_ENG)]
+        self._idle_nodes = [n(f"propulsion/engine[{i}]/IdleThrust") for i in range(_N_ENG)]
+        self._mil_nodes = [n(f"propulsion/engine[{i}]/MilThrust") for i in range(_N_ENG)]
+        self._calib_nodes = [
+            n(f"ftac/engines/engine-{k}/thrust-calibration") for k in range(1, _N_ENG + 1)
+        ]
+        self._set_running_all = n("propulsion/set-running")
+        self._seized_nodes = [n(f"propulsion/engine[{i}]/seized") for i in range(_N_ENG)]
+        self._n1_nodes = [n(f"propulsion/engine[{i}]/n1") for i in range(_N_ENG)]
+        self._n2_nodes = [n(f"propulsion/engine[{i}]/n2") for i in range(_N_ENG)]
+        self._state_nodes = (
+            n("simulation/sim-time-sec"),
+            n("velocities/vt-fps"),
+            n("aero/alpha-rad"),
+            n("velocities/q-rad_sec"),
+            n("attitude/theta-rad"),
+            n("position/h-sl-meters"),
+            n("attitude/phi-rad"),
+            n("aero/beta-rad"),
+            n("velocities/p-rad_sec"),
+            n("velocities/r-rad_sec"),
+        )
+        # Properties written only at reset: checked here too, so that none is ever created.
+        for name in (
+            "ic/h-sl-ft",
+            "ic/vt-fps",
+            "ic/gamma-deg",
+            "ic/phi-deg",
+            "ic/beta-deg",
+            "ic/psi-true-deg",
+            "ic/p-rad_sec",
+            "ic/q-rad_sec",
+            "ic/r-rad_sec",
+            "propulsion/set-running",
+            "propulsion/fuel_freeze",
+            "simulation/do_simple_trim",
+            "fcs/pitch-trim-cmd-norm",
+            "ftac/engines/thrust-demand-mode",
+            "ftac/actuators/model",
+            "ftac/uncertainty/force-factor",
+            "ftac/uncertainty/chord-factor",
+            "inertia/pointmass-weight-lbs[0]",
+            "inertia/pointmass-weight-lbs[1]",
+            "inertia/pointmass-weight-lbs[2]",
+            "inertia/pointmass-location-X-inches[1]",
+            "inertia/iyy-slugs_ft2",
+            "inertia/cg-x-in",
+            "inertia/mass-slugs",
+            "accelerations/udot-ft_sec2",
+            "accelerations/wdot-ft_sec2",
+            "accelerations/qdot-rad_sec2",
+            "fcs/throttle-cmd-norm[0]",
+        ):
+            n(name)
+        # Nominal point-mass weights (lbf), read from the definition once.
+        self._pm_nominal_lbf = tuple(
+            self._read(f"inertia/pointmass-weight-lbs[{i}]") for i in range(3)
+        )
+        self._prev_mode = [MODE_NORMAL] * N_ACTUATORS
+        self._engine_cut = [False] * _N_ENG
+
+    # ------------------------------------------------------------------ uncertainty
+
+    def _apply_uncertainty(self) -> None:
+        u = self.uncertainty
+        ballast0, fwd0, aft0 = self._pm_nominal_lbf
+        # The fore/aft pair carries this share of Iyy at its nominal weights (parallel axis).
+        cg_x = self._read("inertia/cg-x-in")
+        arm_ft = abs(self._read("inertia/pointmass-location-X-inches[1]") - cg_x) / 12.0
+        pair_iyy_slugft2 = (fwd0 + aft0) / _G_FTPS2 * arm_ft**2
+        iyy0 = self._iyy_nominal_slugft2
+        total0 = self._weight_nominal_lbf
+        d_pair = u.get("iyy", 0.0) * iyy0 * _G_FTPS2 / arm_ft**2  # total added pair weight
+        fwd = fwd0 + 0.5 * d_pair
+        aft = aft0 + 0.5 * d_pair
+        ballast = ballast0 + u.get("mass", 0.0) * total0 - d_pair
+        if fwd < 0.0 or ballast < 0.0 or pair_iyy_slugft2 <= 0.0:
+            raise FtacError(
+                "uncertainty: mass and iyy perturbations together exceed the jsbsim plant's "
+                "ballast (reduce their magnitudes)"
+            )
+        self._write("inertia/pointmass-weight-lbs[0]", ballast)
+        self._write("inertia/pointmass-weight-lbs[1]", fwd)
+        self._write("inertia/pointmass-weight-lbs[2]", aft)
+        force_factor = (1.0 + u.get("area", 0.0)) * (1.0 + u.get("dynamic_pressure", 0.0))
+        self._write("ftac/uncertainty/force-factor", force_factor)
+        self._write("ftac/uncertainty/chord-factor", 1.0 + u.get("chord", 0.0))
+
+    # ------------------------------------------------------------------ reset / trim
+
+    def _clear_faults(self) -> None:
+        for node in self._all_fail_nodes:
+            node.set_double_value(0.0)
+        for g, b in zip(self._gain_nodes, self._bias_nodes, strict=True):
+            g.set_double_value(1.0)
+            b.set_double_value(0.0)
+        for lo, hi in self._ideal_clip_nodes:
+            lo.set_double_value(-_IDEAL_TRAVEL_DEG)
+            hi.set_double_value(_IDEAL_TRAVEL_DEG)
+        for i in range(_N_ENG):
+            self._set_cutoff(i, False)
+        self._prev_mode = [MODE_NORMAL] * N_ACTUATORS
+
+    def _set_cutoff(self, engine_index: int, cut: bool) -> None:
+        """Stop an engine dead (zero thrust at once), or bring a stopped one back.
+
+        JSBSim's ``seized`` flag is used: it zeroes the turbine's thrust immediately and keeps
+        it there. (Per-engine ``propulsion/cutoff_cmd`` through ``propulsion/active_engine`` did
+        not hold in JSBSim 1.3.3.) A restart puts the spools back at idle and lets the engine
+        spool up from there.
+        """
+        was_cut = self._engine_cut[engine_index]
+        self._seized_nodes[engine_index].set_double_value(1.0 if cut else 0.0)
+        if was_cut and not cut:
+            # JSBSim restarts one engine through the global set-running (which also jumps its
+            # spools to steady state); put them back at idle so that it spools up from there.
+            self._set_running_all.set_double_value(engine_index)
+            self._n1_nodes[engine_index].set_double_value(_IDLE_N1_PCT)
+            self._n2_nodes[engine_index].set_double_value(_IDLE_N2_PCT)
+        self._engine_cut[engine_index] = cut
+
+    def reset(self, condition: FlightCondition) -> TrimPoint:
+        """Trim at ``condition`` with JSBSim's trim; healthy actuators; time 0.
+
+        Parameters
+        ----------
+        condition : FlightCondition
+            Altitude (m), true airspeed (m/s), flight-path angle (rad) and the elevator angle
+            (deg, both surfaces) to trim at.
+
+        Returns
+        -------
+        TrimPoint
+            ``plant="jsbsim"``; deflections in deg, thrust per engine in N (mean of the four).
+
+        Raises
+        ------
+        TrimError
+            Outside :data:`ALTITUDE_RANGE_M`, :data:`AIRSPEED_RANGE_MPS`,
+            :data:`FLIGHT_PATH_RANGE_RAD` or the elevator travel, or when JSBSim's trim fails.
+        """
+        fdm = self._require_open()
+        _check_condition(condition)
+        fdm["ic/h-sl-ft"] = condition.altitude_m / _FT
+        fdm["ic/vt-fps"] = condition.airspeed_mps / _FT
+        fdm["ic/gamma-deg"] = math.degrees(condition.flight_path_rad)
+        for name in (
+            "ic/phi-deg",
+            "ic/beta-deg",
+            "ic/psi-true-deg",
+            "ic/p-rad_sec",
+            "ic/q-rad_sec",
+            "ic/r-rad_sec",
+        ):
+            fdm[name] = 0.0
+        # A JSBSim reset restores the definition's declared property values (but not the
+        # malfunction flags), so everything the plant sets is written after it.
+        fdm.reset_to_initial_conditions(0)
+        self._write("ftac/actuators/model", 0.0 if self.actuator_model == "ideal" else 1.0)
+        self._clear_faults()
+        self._apply_uncertainty()
+        self._write("ftac/engines/thrust-demand-mode", 0.0)
+        self._write("fcs/pitch-trim-cmd-norm", 0.0)
+        for i in range(2):
+            self._cmd_nodes[i].set_double_value(condition.elevator_deg)
+        self._cmd_nodes[2].set_double_value(0.0)
+        fdm["propulsion/set-running"] = -1
+        fdm["propulsion/fuel_freeze"] = 1
+        self._logger.records.clear()
+        try:
+            fdm["simulation/do_simple_trim"] = 0  # longitudinal: throttle, alpha, pitch trim
+        except jsbsim.TrimFailureError:
+            said = f"; JSBSim: {self._logger.last()}" if self._logger.records else ""
+            raise TrimError(
+                f"jsbsim trim did not converge at h={condition.altitude_m:g} m, "
+                f"V={condition.airspeed_mps:g} m/s, gamma="
+                f"{math.degrees(condition.flight_path_rad):g} deg, elevator="
+                f"{condition.elevator_deg:g} deg{said}"
+            ) from None
+
+        # Hand the stabilizer over from pitch trim to its command, unchanged.
+        stab_deg = self._pos_nodes[2].get_double_value()
+        self._write("fcs/pitch-trim-cmd-norm", 0.0)
+        self._cmd_nodes[2].set_double_value(stab_deg)
+        # Calibrate each engine's inverse map at the trimmed, steady throttle, then hand the
+        # throttles over to the thrust demands.
+        thrusts_n = []
+        for i in range(_N_ENG):
+            x = self._throttle_pos_nodes[i].get_double_value()
+            measured_lbf = self._thrust_nodes[i].get_double_value()
+            predicted_lbf = self._map_thrust_lbf(i, x)
+            self._calib_nodes[i].set_double_value(measured_lbf / predicted_lbf)
+            thrusts_n.append(measured_lbf * _LBF)
+            self._cmd_nodes[_N_SURF + i].set_double_value(measured_lbf * _LBF)
+        self._write("ftac/engines/thrust-demand-mode", 1.0)
+
+        residual = max(
+            abs(self._read("accelerations/udot-ft_sec2")) * _FT,
+            abs(self._read("accelerations/wdot-ft_sec2")) * _FT,
+            abs(self._read("accelerations/qdot-rad_sec2")),
+        )
+        out = self.output()
+        self.trim_ = TrimPoint(
+            plant=self.name,
+            altitude_m=float(condition.altitude_m),
+            airspeed_mps=float(condition.airspeed_mps),
+            flight_path_rad=float(condition.flight_path_rad),
+            alpha_rad=out.alpha_rad,
+            theta_rad=out.theta_rad,
+            elevator_inner_deg=float(out.actuator_positions[0]),
+            elevator_outer_deg=float(out.actuator_positions[1]),
+            stabilizer_deg=float(stab_deg),
+            thrust_n_per_engine=float(sum(thrusts_n) / _N_ENG),
+            converged=True,
+            residual=float(residual),
+        )
+        return self.trim_
+
+    def _map_thrust_lbf(self, engine_index: int, throttle: float) -> float:
+        """Steady thrust of the engine model at ``throttle`` (0..1), lbf, uncalibrated."""
+        tmil = 43500.0  # JT9D-3.xml <milthrust>, lbf
+        idle = tmil * self._idle_nodes[engine_index].get_double_value()
+        mil = self._mil_nodes[engine_index].get_double_value()
+        return idle + (tmil - idle) * mil * throttle * throttle
+
+    # ------------------------------------------------------------------ stepping
+
+    def step(self, commands: np.ndarray, faults: FaultState) -> PlantOutput:
+        """Advance one ``dt_s`` under ``commands`` and ``faults``.
+
+        Parameters
+        ----------
+        commands : ndarray, shape (7,)
+            Actuator commands indexed by :data:`cosim.plant.ACTUATOR_NAMES`: surfaces in deg,
+            thrust per engine in N.
+        faults : FaultState
+            Gain, bias and mode per actuator for this step.
+
+        Returns
+        -------
+        PlantOutput
+            The true state at the end of the step.
+        """
+        fdm = self._fdm
+        if fdm is None:
+            self._require_open()
+        cmd = commands.tolist() if isinstance(commands, np.ndarray) else list(commands)
+        if len(cmd) != N_ACTUATORS:
+            raise FtacError(f"commands: shape ({len(cmd)},), expected ({N_ACTUATORS},)")
+        gains = faults.gain.tolist()
+        biases = faults.bias.tolist()
+        modes = faults.mode.tolist()
+        prev = self._prev_mode
+        for i in range(N_ACTUATORS):
+            mode = modes[i]
+            if mode != prev[i]:
+                self._set_mode(i, mode)
+            self._cmd_nodes[i].set_double_value(cmd[i])
+            if mode == MODE_NORMAL:
+                self._gain_nodes[i].set_double_value(gains[i])
+                self._bias_nodes[i].set_double_value(biases[i])
+                if i >= _N_SURF:
+                    lost = gains[i] == 0.0 and biases[i] <= 0.0
+                    if lost != self._engine_cut[i - _N_SURF]:
+                        self._set_cutoff(i - _N_SURF, lost)
+        for _ in range(self.substeps_):
+            fdm.run()
+        return self.output()
+
+    def _set_mode(self, i: int, mode: int) -> None:
+        """Switch actuator ``i`` into fault ``mode`` (called only when its mode changes)."""
+        if mode not in (MODE_NORMAL, MODE_STUCK, MODE_HARDOVER_POS, MODE_HARDOVER_NEG, MODE_FLOAT):
+            raise FtacError(f"faults.mode[{i}]: unknown fault mode {mode}")
+        stuck, hardover, zero = self._fail_nodes[i]
+        stuck.set_double_value(1.0 if mode == MODE_STUCK else 0.0)
+        is_engine = i >= _N_SURF
+        hard = mode == MODE_HARDOVER_POS or (mode == MODE_HARDOVER_NEG and not is_engine)
+        hardover.set_double_value(1.0 if hard else 0.0)
+        zero_flag = (mode == MODE_FLOAT and not is_engine) or (
+            mode == MODE_HARDOVER_NEG and is_engine
+        )
+        zero.set_double_value(1.0 if zero_flag else 0.0)
+        if hard:
+            # JSBSim picks the stop from the sign of the actuator's input.
+            self._gain_nodes[i].set_double_value(0.0)
+            self._bias_nodes[i].set_double_value(1.0 if mode == MODE_HARDOVER_POS else -1.0)
+        if not is_engine:
+            lo, hi = self._ideal_clip_nodes[i]
+            if hard:
+                lim = ACTUATOR_LIMITS[ACTUATOR_NAMES[i]]
+                lo.set_double_value(lim.position_min)
+                hi.set_double_value(lim.position_max)
+            else:
+                lo.set_double_value(-_IDEAL_TRAVEL_DEG)
+                hi.set_double_value(_IDEAL_TRAVEL_DEG)
+        else:
+            k = i - _N_SURF
+            cut = mode == MODE_FLOAT
+            if cut != self._engine_cut[k]:
+                self._set_cutoff(k, cut)
+        self._prev_mode[i] = mode
+
+    def output(self) -> PlantOutput:
+        """The true state now, without stepping (SI units, rad; positions in deg and N)."""
+        self._require_open()
+        t, vt, alpha, q, theta, h, phi, beta, p, r = (
+            node.get_double_value() for node in self._state_nodes
+        )
+        positions = np.array(
+            [node.get_double_value() for node in self._pos_nodes]
+            + [node.get_double_value() * _LBF for node in self._thrust_nodes]
+        )
+        return PlantOutput(
+            t_s=t,
+            airspeed_mps=vt * _FT,
+            alpha_rad=alpha,
+            q_radps=q,
+            theta_rad=theta,
+            altitude_m=h,
+            actuator_positions=positions,
+            phi_rad=phi,
+            beta_rad=beta,
+            p_radps=p,
+            r_radps=r,
+        )
+
+    def saturated(self) -> np.ndarray:
+        """JSBSim's ``<actuator>/saturated`` flags, shape (7,), 1.0 where at a travel stop."""
+        self._require_open()
+        return np.array([node.get_double_value() for node in self._saturated_nodes])
+
+    @property
+    def jsbsim_exec(self) -> jsbsim.FGFDMExec:
+        """The underlying ``FGFDMExec`` (diagnostics and tests; writes bypass the checks)."""
+        return self._require_open()
+
+    def property_value(self, name: str) -> float:
+        """Value of one existing JSBSim property (for tests and diagnostics; not the hot path)."""
+        self._require_open()
+        return self._read(name)
+
+    def close(self) -> None:
+        """Release the JSBSim instance. Idempotent."""
+        self._fdm = None
+        for attr in (
+            "_cmd_nodes",
+            "_gain_nodes",
+            "_bias_nodes",
+            "_fail_nodes",
+            "_all_fail_nodes",
+            "_state_nodes",
+            "_pos_nodes",
+            "_thrust_nodes",
+        ):
+            if hasattr(self, attr):
+                delattr(self, attr)
+
+    def _require_open(self) -> jsbsim.FGFDMExec:
+        if self._fdm is None:
+            raise FtacError("jsbsim plant: used after close()")
+        return self._fdm
+
+    def __reduce__(self):
+        raise TypeError(
+            "JSBSimPlant holds a JSBSim instance and cannot be pickled; build one in each process"
+        )
+
+    def __enter__(self) -> JSBSimPlant:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def _check_condition(condition: FlightCondition) -> None:
+    checks = (
+        ("altitude_m", condition.altitude_m, ALTITUDE_RANGE_M, "m"),
+        ("airspeed_mps", condition.airspeed_mps, AIRSPEED_RANGE_MPS, "m/s"),
+        ("flight_path_rad", condition.flight_path_rad, FLIGHT_PATH_RANGE_RAD, "rad"),
+    )
+    for field, value, (lo, hi), unit in checks:
+        if not (lo <= value <= hi):
+            raise TrimError(
+                f"condition.{field}: {value:g} {unit} outside the jsbsim plant's trim range "
+                f"[{lo:g}, {hi:g}] {unit}"
+            )
+    lim = ACTUATOR_LIMITS["elevator_inner"]
+    if not (lim.position_min <= condition.elevator_deg <= lim.position_max):
+        raise TrimError(
+            f"condition.elevator_deg: {condition.elevator_deg:g} deg outside the elevator travel "
+            f"[{lim.position_min:g}, {lim.position_max:g}] deg"
+        )
+
+
+def trim_jsbsim(condition: FlightCondition) -> TrimPoint:
+    """Trim the JSBSim 747 at ``condition`` with JSBSim's own trim.
+
+    Parameters
+    ----------
+    condition : FlightCondition
+        Altitude (m), true airspeed (m/s), flight path (rad), elevator angle (deg).
+
+    Returns
+    -------
+    TrimPoint
+        ``plant="jsbsim"``: alpha, theta (rad), elevators at ``condition.elevator_deg``, the
+        stabilizer found by the trim (deg) and thrust per engine (N).
+
+    Raises
+    ------
+    TrimError
+        Outside the plant's trim range or when JSBSim's trim does not converge.
+    """
+    plant = JSBSimPlant(dt_s=1.0 / JSBSIM_MIN_RATE_HZ, actuator_model="ideal")
+    try:
+        return plant.reset(condition)
+    finally:
+        plant.close()
