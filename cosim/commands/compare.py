@@ -1,17 +1,109 @@
-"""``ftac compare``: not available yet."""
+"""``ftac compare``: one scenario on the reduced model and on JSBSim (or two run directories),
+compared.
+
+``ftac compare SCENARIO`` runs the scenario's controllers on both plants with the same seed;
+``ftac compare --runs DIR_A DIR_B`` reads two ``ftac run`` directories of one scenario instead.
+Either way the comparison directory (default ``runs/compare_<scenario name>``) is laid out as
+:mod:`cosim.compare` describes and replaces an earlier one only once everything is written.
+"""
 
 from __future__ import annotations
 
 import argparse
+import sys
+from pathlib import Path
 
 from aircraft.errors import FtacError
+from cosim.compare import differences_text, read_and_compare, run_and_compare, write_comparison
+from cosim.plant import PLANTS
+from ftac.registry import CONTROLLERS
 
-HELP = "compare (not available yet)"
+__all__ = ["HELP", "add_arguments", "run"]
+
+HELP = "compare a scenario on the reduced and JSBSim plants (or two run directories)"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("rest", nargs="*")
+    parser.add_argument("scenario", metavar="SCENARIO", nargs="?", help="scenario YAML file")
+    parser.add_argument(
+        "--runs",
+        nargs=2,
+        metavar=("DIR_A", "DIR_B"),
+        help="compare two existing 'ftac run' directories instead of running",
+    )
+    parser.add_argument(
+        "--controller",
+        action="append",
+        metavar="NAME",
+        help="compare this controller only (repeatable); default: the scenario's list, or with "
+        f"--runs every controller both directories hold; known: {', '.join(CONTROLLERS)}",
+    )
+    parser.add_argument(
+        "--plants",
+        nargs=2,
+        metavar=("A", "B"),
+        default=None,
+        help=f"the two plants to run (default: reduced jsbsim; known: {', '.join(PLANTS)})",
+    )
+    parser.add_argument("--seed", type=int, metavar="N", help="override the scenario's seed")
+    parser.add_argument(
+        "--labels", nargs=2, metavar=("A", "B"), help="column labels of the two sides"
+    )
+    parser.add_argument(
+        "--out", metavar="DIR", help="directory to write (default: runs/compare_<scenario name>)"
+    )
+    parser.add_argument("--no-figures", action="store_true", help="skip the figures")
+
+
+def _controllers(requested: list[str] | None) -> tuple[str, ...] | None:
+    if not requested:
+        return None
+    for name in requested:
+        if name not in CONTROLLERS:
+            known = ", ".join(CONTROLLERS)
+            raise FtacError(f"--controller: unknown controller {name!r} (known: {known})")
+    return tuple(dict.fromkeys(requested))
 
 
 def run(args: argparse.Namespace) -> int:
-    raise FtacError("'compare' is not implemented yet")
+    """Run or read, compare, write the comparison directory, print the differences; 0 on success."""
+    if (args.scenario is None) == (args.runs is None):
+        raise FtacError("give either SCENARIO or --runs DIR_A DIR_B (not both)")
+    controllers = _controllers(args.controller)
+    if args.runs is not None:
+        for flag, value in (("--seed", args.seed), ("--plants", args.plants)):
+            if value is not None:
+                raise FtacError(f"{flag}: applies only when running a SCENARIO, not with --runs")
+        result = read_and_compare(
+            args.runs[0], args.runs[1], controllers=controllers, labels=args.labels
+        )
+    else:
+        from cosim.scenario_file import check_controller_options, parse_scenario, read_scenario_dict
+
+        plants = tuple(args.plants) if args.plants else ("reduced", "jsbsim")
+        for plant in plants:
+            if plant not in PLANTS:
+                known = ", ".join(PLANTS)
+                raise FtacError(f"--plants: unknown plant {plant!r} (known: {known})")
+        if plants[0] == plants[1]:
+            raise FtacError(f"--plants: {plants[0]!r} twice would compare a run with itself")
+        if args.seed is not None and args.seed < 0:
+            raise FtacError(f"--seed: must be a non-negative integer, got {args.seed}")
+        raw = read_scenario_dict(args.scenario)
+        scenario = parse_scenario(raw, args.scenario)
+        if controllers is not None:
+            scenario = scenario.with_changes(controllers=controllers)
+        check_controller_options(scenario, raw)
+        result = run_and_compare(
+            scenario,
+            plants=plants,
+            seed=args.seed,
+            labels=args.labels,
+            progress=sys.stderr.isatty(),
+        )
+    name = result.scenario.name if result.scenario is not None else "comparison"
+    out = Path(args.out) if args.out else Path("runs") / f"compare_{name}"
+    write_comparison(result, out, figures=not args.no_figures)
+    sys.stdout.write(differences_text(result))
+    sys.stdout.write(f"wrote {out}\n")
+    return 0
