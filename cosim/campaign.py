@@ -1,0 +1,946 @@
+"""Campaign files: base scenarios times sweep axes, expanded into single, validated runs.
+
+A campaign file is YAML::
+
+    name: elevator_envelope            # required; names the output directory by default
+    description: ...
+    scenarios:                         # required: one or more base scenario files
+      - ../scenarios/elevator_jam.yaml #   (paths relative to this file)
+      - {file: other.yaml, set: {duration_s: 20}}
+    set:                               # overrides applied to every base (dotted path: value)
+      actuators: realistic
+    grid:                              # the Cartesian product of every axis
+      controller: [scfnn, fixed_smc]   #   friendly axis: one controller per run
+      faults.0.bias_deg: {linspace: [1, 9, 5]}
+    samples:                           # seeded random draws, crossed with the grid
+      count: 8
+      seed: 2024
+      axes:
+        uncertainty.mass_pct: {uniform: [-10, 10]}
+        seed: {integers: [0, 100000]}
+    success: {theta_band_deg: 0.5, within_s: 10}
+    envelope: {x: faults.0.bias_deg, bins: 10}
+
+Axes act on the *raw* scenario mapping (as read from YAML, before
+:func:`cosim.scenario_file.parse_scenario`) by dotted paths: ``faults.0.bias_deg`` is key
+``bias_deg`` of the first entry of ``faults``; integer segments index lists, missing mapping
+levels are created. A value may be a whole mapping or list (``faults.0: [{...}, {...}]`` sweeps
+fault types). Every expanded run is then parsed like a hand-written scenario, so a swept value
+is checked by exactly the same rules; a failure names the campaign file, the line of the axis,
+the value and the scenario field at fault. Friendly axes: ``controller`` (sets ``controllers``
+to that one name), ``plant`` and ``seed`` (the scenario keys of the same names).
+
+Grid values: a list, ``{linspace: [start, stop, num]}`` or ``{integers: [first, last]}``
+(inclusive). Sample distributions: ``{uniform: [low, high]}``, ``{normal: [mean, std]}``,
+``{integers: [low, high]}`` (inclusive) or ``{choice: [v1, v2, ...]}``. Each sample axis draws
+from its own stream, seeded by ``samples.seed`` and the axis name, one value per draw in order:
+adding an axis or raising ``count`` leaves the earlier draws (and their run ids) unchanged. Every
+grid point sees the same ``count`` draws (common random numbers), so controllers are compared on
+the same aircraft, faults and noise.
+
+Runs are ordered base, grid point, draw, controller. A base that lists several controllers and
+has no ``controller`` axis gives one run per controller. Each run carries a ``run_id``: a hash of
+everything that determines its numbers (the resolved scenario without its description, and the
+controller), so a rerun, an extended campaign or another campaign with the same run finds it.
+
+Success (see :mod:`cosim.campaign_summary`): a run is *recovered* when it neither failed nor
+departed and its pitch-attitude error is inside ``theta_band_deg`` (default 0.5 deg) for good
+within ``within_s`` (default 10 s) of the first fault onset (of the run start when the run has
+no fault).
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import itertools
+import json
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from cosim.scenario import Scenario
+from cosim.scenario_file import (
+    ScenarioFileError,
+    parse_scenario,
+    read_scenario_dict,
+    scenario_to_dict,
+)
+
+__all__ = [
+    "MAGNITUDE_KEYS",
+    "MAX_RUNS",
+    "Axis",
+    "Campaign",
+    "CampaignFileError",
+    "EnvelopeSpec",
+    "RunSpec",
+    "SuccessCriterion",
+    "apply_path",
+    "load_campaign",
+    "parse_campaign",
+    "run_id_for",
+]
+
+# Expansion refuses more runs than this (a typo in a linspace count should not fill a disk).
+MAX_RUNS = 200_000
+# Last path segments that measure a fault's size: the default x axis of the envelope plot.
+MAGNITUDE_KEYS: tuple[str, ...] = ("bias_deg", "bias_n", "gain", "rate_degps", "rate_nps")
+# Bumped whenever the content hashed into a run id changes meaning.
+_RUN_ID_VERSION = 1
+_RUN_ID_HEX = 16
+
+_TOP_KEYS = (
+    "name",
+    "description",
+    "scenarios",
+    "set",
+    "grid",
+    "samples",
+    "success",
+    "envelope",
+    "keep_timeseries",
+)
+_BASE_KEYS = ("file", "set")
+_SAMPLES_KEYS = ("count", "seed", "axes")
+_SUCCESS_KEYS = ("theta_band_deg", "within_s")
+_ENVELOPE_KEYS = ("x", "bins")
+_GRID_FORMS = ("linspace", "integers")
+_DISTRIBUTIONS = ("uniform", "normal", "integers", "choice")
+_FRIENDLY_AXES = ("controller", "plant", "seed")
+_NAME_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+_SEGMENT_PATTERN = re.compile(r"^[A-Za-z0-9_]+$")
+_MISSING = object()
+
+
+class CampaignFileError(ScenarioFileError):
+    """A campaign file that does not describe a valid campaign.
+
+    Same one-line form as :class:`~cosim.scenario_file.ScenarioFileError`:
+    ``FILE:LINE: FIELD: REASON`` (the line left out when unknown).
+    """
+
+
+@dataclass(frozen=True)
+class SuccessCriterion:
+    """When a run counts as recovered: no failure, no departure, and |theta - theta_cmd| inside
+    ``theta_band_deg`` (deg) for good within ``within_s`` (s) of the first fault onset."""
+
+    theta_band_deg: float = 0.5
+    within_s: float = 10.0
+
+
+@dataclass(frozen=True)
+class EnvelopeSpec:
+    """The swept parameter on the x axis of the envelope plot (``None``: no plot) and how many
+    equal-width bins a continuous (sampled) parameter is grouped into."""
+
+    x: str | None = None
+    bins: int = 10
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One sweep axis: ``name`` as written in the file, the raw-dict ``path`` it sets, its
+    values (grid) or distribution (samples), and the file line it was given on."""
+
+    name: str
+    path: tuple[str, ...]
+    kind: str  # "grid" or "samples"
+    values: tuple[Any, ...] = ()
+    distribution: str = ""
+    parameters: tuple[Any, ...] = ()
+    line: int | None = None
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run of a campaign: one scenario with one controller.
+
+    ``params`` maps every axis name to this run's value (plus ``controller`` when a base's own
+    controller list is expanded). ``recovery_from_s`` is where the success criterion starts:
+    the first fault onset, or 0 when the scenario has no fault.
+    """
+
+    run_id: str
+    index: int
+    base: str
+    base_file: str
+    controller: str
+    scenario: Scenario
+    params: Mapping[str, Any] = field(default_factory=dict)
+    recovery_from_s: float = 0.0
+
+    @property
+    def plant(self) -> str:
+        """Registry name of the run's plant."""
+        return self.scenario.plant
+
+    @property
+    def seed(self) -> int:
+        """The run's seed (all its randomness)."""
+        return int(self.scenario.seed)
+
+
+@dataclass(frozen=True)
+class Campaign:
+    """A validated, expanded campaign.
+
+    ``axes`` lists the sweep axes in file order (grid first, then samples); ``param_names`` the
+    columns every run's ``params`` has, in that order.
+    """
+
+    name: str
+    source: str
+    runs: tuple[RunSpec, ...]
+    axes: tuple[Axis, ...] = ()
+    param_names: tuple[str, ...] = ()
+    description: str = ""
+    success: SuccessCriterion = field(default_factory=SuccessCriterion)
+    envelope: EnvelopeSpec = field(default_factory=EnvelopeSpec)
+    keep_timeseries: bool = False
+    text: str = ""
+
+    @property
+    def run_ids(self) -> tuple[str, ...]:
+        """Run ids in run order."""
+        return tuple(r.run_id for r in self.runs)
+
+
+# --------------------------------------------------------------------------------------------
+# Small checked readers over the marked YAML data of scenario_file
+
+
+def _kind(value: Any) -> str:
+    if value is None:
+        return "nothing (null)"
+    if isinstance(value, bool):
+        return f"a boolean ({str(value).lower()})"
+    if isinstance(value, int | float):
+        return f"a number ({value!r})"
+    if isinstance(value, str):
+        return f"a string ({value!r})"
+    if isinstance(value, list):
+        return "a list"
+    if isinstance(value, dict):
+        return "a mapping"
+    return type(value).__name__
+
+
+def _line(container: Any, key: Any = _MISSING) -> int | None:
+    """The line of ``key`` in a marked mapping (or of item ``key`` of a marked list), else the
+    container's own line."""
+    if key is not _MISSING:
+        if isinstance(container, dict):
+            lines = getattr(container, "key_lines", None) or {}
+            if key in lines:
+                return lines[key]
+        elif isinstance(container, list) and isinstance(key, int):
+            lines = getattr(container, "item_lines", None) or []
+            if 0 <= key < len(lines):
+                return lines[key]
+    return getattr(container, "line", None)
+
+
+class _Reader:
+    """Errors that name the campaign file, a line and a field path."""
+
+    def __init__(self, source: str) -> None:
+        self.source = source
+
+    def error(self, field_name: str, reason: str, line: int | None) -> CampaignFileError:
+        return CampaignFileError(self.source, field_name, reason, line)
+
+    def mapping(self, value: Any, field_name: str, line: int | None) -> dict:
+        if value is None:
+            return {}
+        if not isinstance(value, dict):
+            raise self.error(field_name, f"must be a mapping, got {_kind(value)}", line)
+        return value
+
+    def check_keys(self, data: dict, allowed: Sequence[str], prefix: str) -> None:
+        import difflib
+
+        for key in data:
+            if not isinstance(key, str) or key not in allowed:
+                hint = difflib.get_close_matches(str(key), list(allowed), n=1, cutoff=0.6)
+                tip = f" (did you mean {hint[0]!r}?)" if hint else ""
+                where = f"{prefix}.{key}" if prefix else str(key)
+                raise self.error(
+                    where, f"unknown key{tip}; allowed here: {', '.join(allowed)}", _line(data, key)
+                )
+
+    def number(
+        self,
+        data: dict,
+        key: str,
+        prefix: str,
+        default: Any,
+        *,
+        lo: float | None = None,
+        integer: bool = False,
+        positive: bool = False,
+    ) -> Any:
+        if key not in data:
+            return default
+        value = data[key]
+        where = f"{prefix}.{key}" if prefix else key
+        want = "an integer" if integer else "a number"
+        bad_type = isinstance(value, bool) or not isinstance(value, int | float)
+        if bad_type or (integer and isinstance(value, float) and not value.is_integer()):
+            raise self.error(where, f"must be {want}, got {_kind(value)}", _line(data, key))
+        if not math.isfinite(value):
+            raise self.error(where, f"must be finite, got {value!r}", _line(data, key))
+        if positive and value <= 0:
+            raise self.error(where, f"must be positive, got {value:g}", _line(data, key))
+        if lo is not None and value < lo:
+            raise self.error(where, f"must be at least {lo:g}, got {value:g}", _line(data, key))
+        return int(value) if integer else float(value)
+
+
+def _plain(value: Any) -> Any:
+    """YAML data as plain dicts and lists (no line bookkeeping), for params and hashing."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_plain(v) for v in value]
+    return value
+
+
+# --------------------------------------------------------------------------------------------
+# Dotted paths on the raw scenario mapping
+
+
+def _parse_path(text: Any, reader: _Reader, field_name: str, line: int | None) -> tuple[str, ...]:
+    if not isinstance(text, str) or not text:
+        raise reader.error(
+            field_name, f"a path must be a non-empty string, got {_kind(text)}", line
+        )
+    segments = tuple(text.split("."))
+    for seg in segments:
+        if not _SEGMENT_PATTERN.match(seg):
+            raise reader.error(
+                field_name,
+                f"{text!r} is not a dotted path (keys and list indices joined by '.')",
+                line,
+            )
+    return segments
+
+
+def apply_path(raw: dict, path: Sequence[str], value: Any) -> None:
+    """Set ``value`` at dotted ``path`` inside the raw scenario mapping ``raw`` (in place).
+
+    Parameters
+    ----------
+    raw : dict
+        The top-level scenario mapping (modified).
+    path : sequence of str
+        Keys; a segment of digits indexes a list (the entry must exist). Missing (or null)
+        mapping levels on the way are created as empty mappings.
+    value : any
+        Plain YAML data (deep-copied in).
+
+    Raises
+    ------
+    KeyError
+        With a one-line reason when the path runs through a value that is not a mapping or
+        list, or past the end of a list.
+    """
+    node: Any = raw
+    walked: list[str] = []
+    for i, seg in enumerate(path):
+        last = i == len(path) - 1
+        if isinstance(node, list):
+            if not seg.isdigit():
+                raise KeyError(f"{'.'.join(walked) or 'top level'} is a list; {seg!r} is no index")
+            idx = int(seg)
+            if idx >= len(node):
+                raise KeyError(
+                    f"{'.'.join(walked)} has {len(node)} entr{'y' if len(node) == 1 else 'ies'};"
+                    f" there is no index {idx}"
+                )
+            if last:
+                node[idx] = copy.deepcopy(value)
+                return
+            node = node[idx]
+        elif isinstance(node, dict):
+            if last:
+                node[seg] = copy.deepcopy(value)
+                return
+            if node.get(seg) is None:
+                node[seg] = {}
+            node = node[seg]
+        else:
+            raise KeyError(f"{'.'.join(walked)} holds {_kind(node)}, not a mapping or list")
+        walked.append(seg)
+
+
+def _field_to_path(field_name: str) -> tuple[str, ...]:
+    """A ScenarioFileError field (``faults[1].gain``) as segments (``faults``, ``1``, ``gain``)."""
+    return tuple(s for s in re.split(r"[.\[\]]+", field_name) if s)
+
+
+def _overlaps(a: Sequence[str], b: Sequence[str]) -> bool:
+    n = min(len(a), len(b))
+    return n > 0 and tuple(a[:n]) == tuple(b[:n])
+
+
+# --------------------------------------------------------------------------------------------
+# Run identity
+
+
+def run_id_for(scenario: Scenario, controller: str) -> str:
+    """A stable id of one run: the hash of its resolved content.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The run's scenario (its plant and seed are part of it).
+    controller : str
+        The controller's registry name.
+
+    Returns
+    -------
+    str
+        16 hex digits of the SHA-256 of the canonical JSON of the resolved scenario (every
+        default written; description and source left out, as they do not change the numbers),
+        restricted to this controller and its options.
+    """
+    content = scenario_to_dict(scenario)
+    content.pop("description", None)
+    content["controllers"] = [controller]
+    options = content.get("controller_options", {})
+    content["controller_options"] = (
+        {controller: options[controller]} if controller in options else {}
+    )
+    text = json.dumps(
+        {"v": _RUN_ID_VERSION, "controller": controller, "scenario": content},
+        sort_keys=True,
+        separators=(",", ":"),
+        allow_nan=False,
+    )
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:_RUN_ID_HEX]
+
+
+# --------------------------------------------------------------------------------------------
+# Reading
+
+
+def load_campaign(path: str | Path) -> Campaign:
+    """Read, validate and expand a campaign file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The campaign YAML file; base scenario paths in it are relative to its folder.
+
+    Returns
+    -------
+    Campaign
+        Every run parsed and checked.
+
+    Raises
+    ------
+    CampaignFileError
+        One line naming the file (the campaign or a base scenario), the line where known, the
+        field and the reason.
+    """
+    source = str(path)
+    p = Path(path)
+    if p.is_file():
+        try:
+            text = p.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError):
+            text = ""
+        if not text.strip():
+            raise CampaignFileError(source, "(file)", "the file is empty; a campaign is a mapping")
+    else:
+        text = ""
+    try:
+        raw = read_scenario_dict(p)
+    except CampaignFileError:
+        raise
+    except ScenarioFileError as exc:
+        raise CampaignFileError(exc.source, exc.field, exc.reason, exc.line) from None
+    return parse_campaign(raw, source, base_dir=p.parent, text=text)
+
+
+def parse_campaign(
+    raw: Mapping[str, Any],
+    source: str = "<memory>",
+    *,
+    base_dir: str | Path = ".",
+    text: str = "",
+) -> Campaign:
+    """Validate raw campaign data and expand it into runs.
+
+    Parameters
+    ----------
+    raw : mapping
+        The top-level campaign mapping (from YAML, or built in code).
+    source : str
+        Where it came from (for messages).
+    base_dir : str or Path
+        Folder that relative base scenario paths start from.
+    text : str
+        The file's text, kept for the output directory.
+
+    Returns
+    -------
+    Campaign
+
+    Raises
+    ------
+    CampaignFileError
+        On the first problem found.
+    """
+    rd = _Reader(source)
+    if not isinstance(raw, dict):
+        raise rd.error("(top level)", f"must be a mapping, got {_kind(raw)}", 1)
+    rd.check_keys(raw, _TOP_KEYS, "")
+    if "name" not in raw:
+        raise rd.error("(top level)", "missing required key 'name'", _line(raw))
+    name = raw["name"]
+    if not isinstance(name, str) or not _NAME_PATTERN.match(name):
+        raise rd.error(
+            "name",
+            f"{name!r} is not usable as a directory name (letters, digits, _ . -)",
+            _line(raw, "name"),
+        )
+    description = raw.get("description", "") or ""
+    if not isinstance(description, str):
+        raise rd.error(
+            "description", f"must be a string, got {_kind(description)}", _line(raw, "description")
+        )
+    keep = raw.get("keep_timeseries", False)
+    if not isinstance(keep, bool):
+        raise rd.error(
+            "keep_timeseries",
+            f"must be true or false, got {_kind(keep)}",
+            _line(raw, "keep_timeseries"),
+        )
+
+    overrides = _parse_overrides(rd, raw.get("set"), "set", _line(raw, "set"))
+    bases = _parse_bases(rd, raw, Path(base_dir))
+    grid_axes = _parse_grid(rd, raw.get("grid"), _line(raw, "grid"))
+    sample_count, sample_seed, sample_axes = _parse_samples(
+        rd, raw.get("samples"), _line(raw, "samples")
+    )
+    axes = (*grid_axes, *sample_axes)
+    seen: set[str] = set()
+    for axis in axes:
+        if axis.name in seen:
+            raise rd.error(f"samples.axes.{axis.name}", "is swept by the grid already", axis.line)
+        seen.add(axis.name)
+    success = _parse_success(rd, raw.get("success"), _line(raw, "success"))
+    success_raw = raw.get("success")
+    success_line = (
+        _line(success_raw, "within_s") if isinstance(success_raw, dict) else _line(raw, "success")
+    )
+    envelope = _parse_envelope(rd, raw.get("envelope"), _line(raw, "envelope"), axes)
+
+    n_grid = math.prod(len(a.values) for a in grid_axes) if grid_axes else 1
+    n_draws = sample_count if sample_axes else 1
+    if n_grid * n_draws * len(bases) > MAX_RUNS:
+        raise rd.error(
+            "grid",
+            f"{n_grid * n_draws * len(bases)} scenarios is more than {MAX_RUNS} runs",
+            _line(raw, "grid"),
+        )
+    draws = _draw_samples(sample_axes, sample_count, sample_seed)
+    has_controller_axis = any(a.name == "controller" for a in axes)
+    _check_sample_bounds(rd, bases, overrides, grid_axes, sample_axes, draws, raw)
+
+    runs: list[RunSpec] = []
+    first_index: dict[str, int] = {}
+    for base in bases:
+        for point in itertools.product(*(a.values for a in grid_axes)):
+            for draw in draws:
+                assignment = list(zip(grid_axes, point, strict=True)) + list(
+                    zip(sample_axes, draw, strict=True)
+                )
+                scenario = _build_run_scenario(rd, base, overrides, assignment, raw)
+                controllers = scenario.controllers
+                for ctrl in controllers:
+                    single = _single_controller(scenario, ctrl)
+                    params = {a.name: _plain(v) for a, v in assignment}
+                    if not has_controller_axis:
+                        params["controller"] = ctrl
+                    recovery_from = min((f.onset_s for f in single.faults), default=0.0)
+                    if recovery_from + success.within_s > single.duration_s + 1e-9:
+                        start = "the fault onset" if single.faults else "the start"
+                        raise rd.error(
+                            "success.within_s",
+                            f"{success.within_s:g} s after {start} at {recovery_from:g} s is past"
+                            f" the end of {base.label} ({single.duration_s:g} s)"
+                            f"{_describe(assignment)}",
+                            success_line,
+                        )
+                    run_id = run_id_for(single, ctrl)
+                    if run_id in first_index:
+                        raise rd.error(
+                            "grid" if grid_axes else "scenarios",
+                            f"run {len(runs)} ({base.label}, {ctrl}{_describe(assignment)}) is the"
+                            f" same run as run {first_index[run_id]} (run_id {run_id});"
+                            " remove the repeated value",
+                            _line(raw, "grid" if grid_axes else "scenarios"),
+                        )
+                    first_index[run_id] = len(runs)
+                    runs.append(
+                        RunSpec(
+                            run_id=run_id,
+                            index=len(runs),
+                            base=single.name,
+                            base_file=base.file,
+                            controller=ctrl,
+                            scenario=single,
+                            params=params,
+                            recovery_from_s=float(recovery_from),
+                        )
+                    )
+    if len(runs) > MAX_RUNS:
+        raise rd.error("grid", f"{len(runs)} runs is more than {MAX_RUNS}", _line(raw, "grid"))
+    param_names = tuple(a.name for a in axes)
+    if not has_controller_axis:
+        param_names = (*param_names, "controller")
+    return Campaign(
+        name=name,
+        source=source,
+        runs=tuple(runs),
+        axes=axes,
+        param_names=param_names,
+        description=description,
+        success=success,
+        envelope=envelope,
+        keep_timeseries=keep,
+        text=text,
+    )
+
+
+@dataclass(frozen=True)
+class _Base:
+    label: str  # for messages: the file as written
+    file: str  # the resolved path
+    raw: dict
+    overrides: tuple[tuple[tuple[str, ...], Any, int | None, str], ...]
+
+
+def _parse_overrides(
+    rd: _Reader, value: Any, prefix: str, line: int | None
+) -> tuple[tuple[tuple[str, ...], Any, int | None, str], ...]:
+    data = rd.mapping(value, prefix, line)
+    out = []
+    for key, val in data.items():
+        key_line = _line(data, key)
+        path = _parse_path(key, rd, f"{prefix}.{key}", key_line)
+        out.append((_friendly(path), val, key_line, f"{prefix}.{key}"))
+    return tuple(out)
+
+
+def _friendly(path: tuple[str, ...]) -> tuple[str, ...]:
+    # 'controller' as an axis means "this one controller": it is written as the list.
+    return ("controllers",) if path == ("controller",) else path
+
+
+def _parse_bases(rd: _Reader, raw: dict, base_dir: Path) -> list[_Base]:
+    if "scenarios" not in raw:
+        raise rd.error(
+            "(top level)", "missing required key 'scenarios' (base scenario files)", _line(raw)
+        )
+    entries = raw["scenarios"]
+    line = _line(raw, "scenarios")
+    if isinstance(entries, str):
+        entries = [entries]
+    if not isinstance(entries, list) or not entries:
+        raise rd.error("scenarios", "must be a list of one or more scenario files", line)
+    bases: list[_Base] = []
+    for i, entry in enumerate(entries):
+        where = f"scenarios[{i}]"
+        entry_line = _line(entries, i)
+        overrides: tuple = ()
+        if isinstance(entry, dict):
+            rd.check_keys(entry, _BASE_KEYS, where)
+            if "file" not in entry:
+                raise rd.error(where, "missing required key 'file'", entry_line)
+            overrides = _parse_overrides(rd, entry.get("set"), f"{where}.set", _line(entry, "set"))
+            file_value = entry["file"]
+        else:
+            file_value = entry
+        if not isinstance(file_value, str) or not file_value:
+            raise rd.error(
+                where, f"must be a scenario file path, got {_kind(file_value)}", entry_line
+            )
+        path = Path(file_value)
+        if not path.is_absolute():
+            path = base_dir / path
+        if not path.is_file():
+            raise rd.error(where, f"scenario file {str(path)!r} not found", entry_line)
+        base_raw = read_scenario_dict(path)  # its errors name the scenario file itself
+        parse_scenario(base_raw, str(path))  # a base must be a valid scenario on its own
+        bases.append(_Base(label=file_value, file=str(path), raw=base_raw, overrides=overrides))
+    return bases
+
+
+def _parse_grid(rd: _Reader, value: Any, line: int | None) -> list[Axis]:
+    data = rd.mapping(value, "grid", line)
+    axes = []
+    for key, spec in data.items():
+        where = f"grid.{key}"
+        key_line = _line(data, key)
+        path = _friendly(_parse_path(key, rd, where, key_line))
+        values = _grid_values(rd, spec, where, key_line)
+        axes.append(Axis(name=str(key), path=path, kind="grid", values=values, line=key_line))
+    return axes
+
+
+def _grid_values(rd: _Reader, spec: Any, where: str, line: int | None) -> tuple[Any, ...]:
+    if isinstance(spec, list):
+        if not spec:
+            raise rd.error(where, "needs at least one value", line)
+        values = tuple(_plain(v) for v in spec)
+    elif isinstance(spec, dict):
+        if len(spec) != 1 or next(iter(spec)) not in _GRID_FORMS:
+            raise rd.error(
+                where,
+                "must be a list of values, {linspace: [start, stop, num]}"
+                " or {integers: [first, last]}",
+                line,
+            )
+        form, args = next(iter(spec.items()))
+        if form == "linspace":
+            start, stop, num = _numbers(rd, args, f"{where}.linspace", line, 3)
+            if not float(num).is_integer() or num < 1:
+                raise rd.error(
+                    f"{where}.linspace", f"num must be a positive integer, got {num:g}", line
+                )
+            # Rounded to 12 digits so 0.1 steps read as 0.1 in tables and hashes.
+            values = tuple(float(round(x, 12)) for x in np.linspace(start, stop, int(num)))
+        else:
+            first, last = _numbers(rd, args, f"{where}.integers", line, 2)
+            if not (float(first).is_integer() and float(last).is_integer()) or last < first:
+                raise rd.error(
+                    f"{where}.integers", "needs two integers [first, last] with first <= last", line
+                )
+            values = tuple(range(int(first), int(last) + 1))
+    else:
+        raise rd.error(
+            where, f"must be a list of values (use 'set' for one value), got {_kind(spec)}", line
+        )
+    for i, v in enumerate(values):
+        for u in values[:i]:
+            if type(u) is type(v) and u == v:
+                raise rd.error(where, f"value {v!r} is listed twice", line)
+    return values
+
+
+def _numbers(rd: _Reader, args: Any, where: str, line: int | None, n: int) -> list[float]:
+    if (
+        not isinstance(args, list)
+        or len(args) != n
+        or any(isinstance(a, bool) or not isinstance(a, int | float) for a in args)
+        or not all(math.isfinite(a) for a in args)
+    ):
+        raise rd.error(where, f"needs a list of {n} finite numbers, got {_kind(args)}", line)
+    return list(args)
+
+
+def _parse_samples(rd: _Reader, value: Any, line: int | None) -> tuple[int, int, list[Axis]]:
+    if value is None:
+        return 1, 0, []
+    data = rd.mapping(value, "samples", line)
+    rd.check_keys(data, _SAMPLES_KEYS, "samples")
+    if "count" not in data:
+        raise rd.error("samples", "missing required key 'count'", line)
+    count = rd.number(data, "count", "samples", 1, integer=True, positive=True)
+    seed = rd.number(data, "seed", "samples", 0, integer=True, lo=0)
+    axes_data = rd.mapping(data.get("axes"), "samples.axes", _line(data, "axes"))
+    if not axes_data:
+        raise rd.error("samples.axes", "needs at least one axis to draw", _line(data, "axes"))
+    axes = []
+    for key, spec in axes_data.items():
+        where = f"samples.axes.{key}"
+        key_line = _line(axes_data, key)
+        path = _friendly(_parse_path(key, rd, where, key_line))
+        if not isinstance(spec, dict) or len(spec) != 1 or next(iter(spec)) not in _DISTRIBUTIONS:
+            raise rd.error(
+                where,
+                "must be one of {uniform: [low, high]}, {normal: [mean, std]},"
+                " {integers: [low, high]}, {choice: [values]}",
+                key_line,
+            )
+        dist, args = next(iter(spec.items()))
+        if dist == "choice":
+            if not isinstance(args, list) or not args:
+                raise rd.error(f"{where}.choice", "needs a non-empty list of values", key_line)
+            params: tuple[Any, ...] = tuple(_plain(a) for a in args)
+        else:
+            a, b = _numbers(rd, args, f"{where}.{dist}", key_line, 2)
+            if dist == "uniform" and not a < b:
+                raise rd.error(f"{where}.uniform", f"low {a:g} must be below high {b:g}", key_line)
+            if dist == "normal" and b < 0:
+                raise rd.error(f"{where}.normal", f"std must not be negative, got {b:g}", key_line)
+            if dist == "integers" and (
+                not (float(a).is_integer() and float(b).is_integer()) or b < a
+            ):
+                raise rd.error(
+                    f"{where}.integers", "needs two integers [low, high] with low <= high", key_line
+                )
+            params = (a, b)
+        axes.append(
+            Axis(
+                name=str(key),
+                path=path,
+                kind="samples",
+                distribution=dist,
+                parameters=params,
+                line=key_line,
+            )
+        )
+    return count, seed, axes
+
+
+def _axis_stream(seed: int, name: str) -> np.random.Generator:
+    # One stream per axis name (a stable hash, not Python's salted hash()).
+    digest = hashlib.sha256(name.encode("utf-8")).digest()
+    key = [seed, *np.frombuffer(digest[:16], dtype=np.uint32).tolist()]
+    return np.random.default_rng(np.random.SeedSequence(key))
+
+
+def _draw_samples(axes: Sequence[Axis], count: int, seed: int) -> list[tuple[Any, ...]]:
+    if not axes:
+        return [()]
+    columns = []
+    for axis in axes:
+        rng = _axis_stream(seed, axis.name)
+        values = []
+        for _ in range(count):
+            if axis.distribution == "uniform":
+                values.append(float(rng.uniform(*axis.parameters)))
+            elif axis.distribution == "normal":
+                values.append(float(rng.normal(*axis.parameters)))
+            elif axis.distribution == "integers":
+                lo, hi = (int(p) for p in axis.parameters)
+                values.append(int(rng.integers(lo, hi, endpoint=True)))
+            else:
+                values.append(
+                    copy.deepcopy(axis.parameters[int(rng.integers(len(axis.parameters)))])
+                )
+        columns.append(values)
+    return [tuple(col[k] for col in columns) for k in range(count)]
+
+
+def _check_sample_bounds(
+    rd: _Reader,
+    bases: Sequence[_Base],
+    overrides: Sequence[tuple[tuple[str, ...], Any, int | None, str]],
+    grid_axes: Sequence[Axis],
+    sample_axes: Sequence[Axis],
+    draws: Sequence[tuple[Any, ...]],
+    campaign_raw: dict,
+) -> None:
+    """Check the bounds of every bounded distribution, not only the values drawn, so a range
+    that reaches outside what a scenario allows is refused whatever the seed."""
+    first_point = [(a, a.values[0]) for a in grid_axes]
+    for i, axis in enumerate(sample_axes):
+        if axis.distribution not in ("uniform", "integers"):
+            continue
+        for bound in axis.parameters:
+            value = int(bound) if axis.distribution == "integers" else float(bound)
+            draw = list(draws[0])
+            draw[i] = value
+            assignment = first_point + list(zip(sample_axes, draw, strict=True))
+            for base in bases:
+                _build_run_scenario(rd, base, overrides, assignment, campaign_raw)
+
+
+def _parse_success(rd: _Reader, value: Any, line: int | None) -> SuccessCriterion:
+    data = rd.mapping(value, "success", line)
+    rd.check_keys(data, _SUCCESS_KEYS, "success")
+    d = SuccessCriterion()
+    return SuccessCriterion(
+        theta_band_deg=rd.number(
+            data, "theta_band_deg", "success", d.theta_band_deg, positive=True
+        ),
+        within_s=rd.number(data, "within_s", "success", d.within_s, lo=0.0),
+    )
+
+
+def _parse_envelope(
+    rd: _Reader, value: Any, line: int | None, axes: Sequence[Axis]
+) -> EnvelopeSpec:
+    data = rd.mapping(value, "envelope", line)
+    rd.check_keys(data, _ENVELOPE_KEYS, "envelope")
+    bins = rd.number(data, "bins", "envelope", EnvelopeSpec().bins, integer=True, positive=True)
+    names = [a.name for a in axes]
+    if "x" in data:
+        x = data["x"]
+        if x is not None and x not in names:
+            raise rd.error(
+                "envelope.x",
+                f"{x!r} is not a swept axis; swept: {', '.join(names) or 'none'}",
+                _line(data, "x"),
+            )
+    else:
+        # Default: the first axis that sets a fault's size.
+        x = next(
+            (a.name for a in axes if a.path[0] == "faults" and a.path[-1] in MAGNITUDE_KEYS), None
+        )
+    return EnvelopeSpec(x=x, bins=bins)
+
+
+def _single_controller(scenario: Scenario, controller: str) -> Scenario:
+    options = scenario.controller_options
+    kept = {controller: options[controller]} if controller in options else {}
+    return scenario.with_changes(controllers=(controller,), controller_options=kept)
+
+
+def _describe(assignment: Sequence[tuple[Axis, Any]]) -> str:
+    if not assignment:
+        return ""
+    parts = [f"{a.name}={json.dumps(_plain(v), separators=(',', ':'))}" for a, v in assignment]
+    return "; " + ", ".join(parts)
+
+
+def _build_run_scenario(
+    rd: _Reader,
+    base: _Base,
+    overrides: Sequence[tuple[tuple[str, ...], Any, int | None, str]],
+    assignment: Sequence[tuple[Axis, Any]],
+    campaign_raw: dict,
+) -> Scenario:
+    raw = copy.deepcopy(base.raw)  # keeps the base file's line marks for untouched keys
+    steps = [(p, v, ln, w) for p, v, ln, w in (*overrides, *base.overrides)]
+    steps += [
+        (a.path, v, a.line, f"{'grid' if a.kind == 'grid' else 'samples.axes'}.{a.name}")
+        for a, v in assignment
+    ]
+    for path, value, line, where in steps:
+        if path == ("controllers",):
+            raw.pop("controller", None)  # the scenario's single-controller spelling
+            value = [value] if not isinstance(value, list) else value
+        try:
+            apply_path(raw, path, _plain(value))
+        except KeyError as exc:
+            raise rd.error(where, f"cannot set in {base.label}: {exc.args[0]}", line) from None
+    try:
+        return parse_scenario(raw, base.file)
+    except ScenarioFileError as exc:
+        bad = _field_to_path(exc.field)
+        if bad == ("controller",):
+            bad = ("controllers",)
+        culprit = None
+        for path, _value, line, where in reversed(steps):
+            if _overlaps(path, bad):
+                culprit = (where, line)
+                break
+        where, line = culprit if culprit else ("grid" if assignment else "set", _line(campaign_raw))
+        reason = (
+            f"gives an invalid scenario from {base.label}{_describe(assignment)}: "
+            f"{exc.field}: {exc.reason}"
+        )
+        raise rd.error(where, reason, line) from None

@@ -1,0 +1,293 @@
+"""Running campaigns: same numbers on every backend, resumable after a kill, failures recorded."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from aircraft.errors import FtacError
+from cosim.campaign import load_campaign
+from cosim.campaign_runner import (
+    RESULTS_PARQUET,
+    RUNS_DIR,
+    TIMESERIES_DIR,
+    ResultStore,
+    require_dask,
+    run_campaign,
+)
+from cosim.cli import main
+from ftac.registry import CONTROLLERS
+
+ROOT = Path(__file__).resolve().parents[1]
+SMOKE = ROOT / "scenarios" / "campaign_smoke.yaml"
+JAM = ROOT / "scenarios" / "elevator_jam.yaml"
+FTAC = Path(sys.executable).with_name("ftac")
+
+
+def _write(tmp_path: Path, text: str, name: str = "campaign.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(textwrap.dedent(text).replace("@JAM@", str(JAM)), encoding="utf-8")
+    return path
+
+
+def _comparable(results: pd.DataFrame) -> pd.DataFrame:
+    # Wall-clock time is the only column allowed to differ between backends.
+    return results.drop(columns=["wall_time_s"]).reset_index(drop=True)
+
+
+@pytest.fixture(scope="module")
+def smoke_serial(tmp_path_factory) -> Path:
+    """The smoke campaign run through the command line with one worker."""
+    out = tmp_path_factory.mktemp("smoke") / "serial"
+    assert main(["batch", str(SMOKE), "--out", str(out), "--workers", "1"]) == 0
+    return out
+
+
+def test_smoke_campaign_writes_results_and_summary(smoke_serial):
+    out = smoke_serial
+    campaign = load_campaign(SMOKE)
+    results = pd.read_parquet(out / RESULTS_PARQUET)
+    assert list(results["run_id"]) == list(campaign.run_ids)
+    assert len(list((out / RUNS_DIR).glob("*.json"))) == len(campaign.runs)
+    for name in ("summary.csv", "summary.md", "envelope.csv", "figures/envelope.png"):
+        assert (out / name).is_file(), name
+    assert (out / "figures/envelope.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    summary = pd.read_csv(out / "summary.csv")
+    assert list(summary["controller"]) == ["fixed_smc", "pid"]
+    assert summary["runs"].sum() == len(campaign.runs)
+    for _, row in summary.iterrows():
+        rec = results[results["controller"] == row["controller"]]["recovered"].sum()
+        assert row["recovered"] == rec
+        assert row["success_rate_pct"] == pytest.approx(100.0 * rec / row["runs"])
+        assert row["ci95_low_pct"] <= row["success_rate_pct"] <= row["ci95_high_pct"]
+    assert set(results["status"]) <= {"ok", "departed", "failed"}
+    # physics: on the same draw and controller, a jam further from trim disturbs pitch more
+    key = ["controller", "uncertainty.mass_pct", "seed"]
+    for _, group in results.groupby(key):
+        by_bias = group.set_index("faults.0.bias_deg")["peak_theta_error_after_fault_deg"]
+        assert by_bias[8.0] > by_bias[2.0] > 0.0
+    # the 0.5 deg band is entered for good no later than the metrics' 0.1 deg band (plus the
+    # 0.1 s grid of the recorded error envelope)
+    both = results.dropna(subset=["theta_recovery_s", "recovery_time_s"])
+    assert len(both) > 0
+    assert (both["theta_recovery_s"] <= both["recovery_time_s"] + 0.1 + 1e-9).all()
+    assert (results["theta_recovery_s"] >= 0.0).all()
+
+
+def test_smoke_campaign_same_metrics_with_two_workers_and_dask(smoke_serial, tmp_path):
+    serial = pd.read_parquet(smoke_serial / RESULTS_PARQUET)
+    campaign = load_campaign(SMOKE)
+    pool = run_campaign(campaign, tmp_path / "pool", workers=2, progress=False)
+    assert pool.ran == len(campaign.runs) and not pool.crashed
+    pd.testing.assert_frame_equal(_comparable(pool.results), _comparable(serial))
+    pytest.importorskip("dask.distributed")
+    dask = run_campaign(
+        campaign, tmp_path / "dask", workers=2, dask_address="local", progress=False
+    )
+    assert dask.ran == len(campaign.runs) and not dask.crashed
+    pd.testing.assert_frame_equal(_comparable(dask.results), _comparable(serial))
+    # the per-run files agree too, metric by metric
+    for rid in campaign.run_ids:
+        a = json.loads((smoke_serial / RUNS_DIR / f"{rid}.json").read_text())
+        b = json.loads((tmp_path / "dask" / RUNS_DIR / f"{rid}.json").read_text())
+        assert a["metrics"] == b["metrics"]
+        assert a["theta_error_tail_deg"] == b["theta_error_tail_deg"]
+
+
+def test_rerun_skips_finished_runs(smoke_serial):
+    campaign = load_campaign(SMOKE)
+    before = {p.name: p.stat().st_mtime_ns for p in (smoke_serial / RUNS_DIR).glob("*.json")}
+    report = run_campaign(campaign, smoke_serial, workers=1, progress=False)
+    assert (report.skipped, report.ran) == (len(campaign.runs), 0)
+    after = {p.name: p.stat().st_mtime_ns for p in (smoke_serial / RUNS_DIR).glob("*.json")}
+    assert after == before
+    assert list(report.results["run_id"]) == list(campaign.run_ids)
+
+
+def test_failed_and_departed_runs_are_recorded_and_the_campaign_goes_on(tmp_path):
+    path = _write(
+        tmp_path,
+        """\
+        name: hard_cases
+        scenarios: ["@JAM@"]
+        set:
+          controller: pid
+          duration_s: 18
+          faults.0.actuator: elevators
+          departure.theta_max_abs_deg: 20
+        grid:
+          initial.airspeed_mps: [115, 230]   # 115 m/s: the reduced model cannot trim
+          faults.0.bias_deg: [2, 17]         # both elevators jammed at +17 deg: pitch departs
+        """,
+    )
+    campaign = load_campaign(path)
+    report = run_campaign(campaign, tmp_path / "out", workers=1, progress=False)
+    assert (report.ok, report.departed, report.failed) == (1, 1, 2)
+    r = report.results.set_index(["initial.airspeed_mps", "faults.0.bias_deg"])
+    for bias in (2, 17):
+        assert r.loc[(115, bias), "status"] == "failed"
+        assert "trim" in r.loc[(115, bias), "error"]
+        assert not r.loc[(115, bias), "recovered"]
+    assert r.loc[(230, 17), "status"] == "departed"
+    assert r.loc[(230, 17), "departed"]
+    assert "pitch attitude -" in r.loc[(230, 17), "departure_reason"]  # nose-down jam
+    assert not r.loc[(230, 17), "recovered"]
+    assert r.loc[(230, 2), "status"] == "ok" and r.loc[(230, 2), "recovered"]
+    # failures are results: a rerun does not redo them
+    again = run_campaign(campaign, tmp_path / "out", workers=1, progress=False)
+    assert (again.skipped, again.ran) == (4, 0)
+
+
+def test_timeseries_kept_on_request_match_the_metrics(tmp_path):
+    path = _write(
+        tmp_path,
+        """\
+        name: keep
+        scenarios: ["@JAM@"]
+        set: {controller: fixed_smc, duration_s: 18}
+        keep_timeseries: true
+        """,
+    )
+    campaign = load_campaign(path)
+    report = run_campaign(campaign, tmp_path / "out", workers=1, progress=False)
+    rid = campaign.run_ids[0]
+    ts = pd.read_parquet(tmp_path / "out" / TIMESERIES_DIR / f"{rid}.parquet")
+    assert len(ts) == campaign.runs[0].scenario.n_steps
+    e_theta = float(np.sqrt(np.mean((ts["theta_deg"] - ts["theta_cmd_deg"]) ** 2)))
+    assert report.results.loc[0, "e_theta_deg"] == pytest.approx(e_theta, rel=1e-12)
+
+
+def test_refuses_foreign_directories(tmp_path):
+    campaign = load_campaign(SMOKE)
+    foreign = tmp_path / "foreign"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("keep me")
+    with pytest.raises(FtacError, match="not a campaign directory"):
+        run_campaign(campaign, foreign, progress=False)
+    assert sorted(p.name for p in foreign.iterdir()) == ["notes.txt"]
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "campaign.json").write_text(json.dumps({"ftac_campaign": "another"}))
+    with pytest.raises(FtacError, match="holds campaign 'another'"):
+        run_campaign(campaign, other, progress=False)
+    a_file = tmp_path / "file"
+    a_file.write_text("")
+    with pytest.raises(FtacError, match="not a directory"):
+        ResultStore(a_file).check(campaign)
+
+
+def test_missing_dask_is_a_one_line_error(monkeypatch, tmp_path):
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)  # import now raises ImportError
+    with pytest.raises(FtacError, match=r"pip install 'ftac\[dask\]'"):
+        require_dask()
+    assert main(["batch", str(SMOKE), "--out", str(tmp_path / "d"), "--dask", "local"]) == 2
+    assert not (tmp_path / "d").exists()
+
+
+class _BrokenController:
+    """A controller with a bug: it raises a non-FtacError once the pitch step starts."""
+
+    name = "broken"
+
+    def __init__(self, dt_s: float) -> None:
+        self.dt_s = dt_s
+
+    def reset(self, trim, t0_s: float = 0.0) -> None:
+        self.trim_ = trim
+
+    def step(self, t_s, measurement, command):
+        if t_s > 1.0:
+            raise ZeroDivisionError("deliberate bug")
+        return self.trim_.controls.copy()
+
+    def diagnostics(self) -> dict[str, float]:
+        return {}
+
+
+def make_broken(dt_s: float, **options) -> _BrokenController:
+    return _BrokenController(dt_s)
+
+
+def test_a_crashing_run_is_reported_not_recorded(monkeypatch, tmp_path):
+    monkeypatch.setitem(CONTROLLERS, "broken", f"{__name__}:make_broken")
+    path = _write(
+        tmp_path,
+        """\
+        name: crash
+        scenarios: ["@JAM@"]
+        set: {duration_s: 18}
+        grid: {controller: [pid, broken]}
+        """,
+    )
+    campaign = load_campaign(path)
+    report = run_campaign(campaign, tmp_path / "out", workers=1, progress=False)
+    assert report.ran == 1 and len(report.crashed) == 1
+    crashed_id, message = report.crashed[0]
+    assert "ZeroDivisionError: deliberate bug" in message
+    assert not (tmp_path / "out" / RUNS_DIR / f"{crashed_id}.json").exists()
+    assert list(report.results["controller"]) == ["pid"]
+    again = run_campaign(campaign, tmp_path / "out", workers=1, progress=False)
+    assert (again.skipped, again.ran, len(again.crashed)) == (1, 0, 1)  # retried, not skipped
+
+
+def test_killed_campaign_resumes_without_losing_or_duplicating_runs(tmp_path):
+    path = _write(
+        tmp_path,
+        """\
+        name: killed
+        scenarios: ["@JAM@"]
+        set: {duration_s: 20}
+        grid:
+          controller: [fixed_smc, pid]
+        samples:
+          count: 15
+          seed: 5
+          axes:
+            uncertainty.mass_pct: {uniform: [-10, 10]}
+            seed: {integers: [0, 100000]}
+        """,
+    )
+    campaign = load_campaign(path)
+    out = tmp_path / "out"
+    runs = out / RUNS_DIR
+    cmd = [str(FTAC), "batch", str(path), "--out", str(out), "--workers", "2"]
+    # Own session, so the kill reaches the pool's worker processes as well.
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
+    try:
+        deadline = time.monotonic() + 60.0
+        while time.monotonic() < deadline and proc.poll() is None:
+            if runs.is_dir() and len(list(runs.glob("*.json"))) >= 4:
+                break
+            time.sleep(0.02)
+        assert proc.poll() is None, "the campaign finished before it could be killed"
+        os.killpg(proc.pid, signal.SIGKILL)
+    finally:
+        proc.wait(timeout=30)
+    first = {p.name: p.read_bytes() for p in runs.glob("*.json")}
+    assert 4 <= len(first) < len(campaign.runs)
+    for name, data in first.items():  # every file present is a complete record
+        assert json.loads(data)["run_id"] == name.removesuffix(".json")
+
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert f"{len(first)} runs already recorded, {len(campaign.runs) - len(first)} run now" in (
+        done.stderr
+    )
+    results = pd.read_parquet(out / RESULTS_PARQUET)
+    assert results["run_id"].is_unique
+    assert sorted(results["run_id"]) == sorted(campaign.run_ids)
+    for name, data in first.items():  # finished before the kill: kept, not redone
+        assert (runs / name).read_bytes() == data
+    assert not list(runs.glob(".*.tmp-*"))
