@@ -23,7 +23,7 @@ from cosim.scenario_file import (
 )
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
-SHIPPED = sorted(SCENARIOS.glob("*.yaml"))
+SHIPPED = sorted(p for p in SCENARIOS.glob("*.yaml") if not p.name.startswith("campaign_"))
 
 
 def minimal(**extra) -> dict:

@@ -1,4 +1,4 @@
-"""``ftac validate FILE``: check a scenario file without running it."""
+"""``ftac validate FILE``: check a scenario or campaign file without running it."""
 
 from __future__ import annotations
 
@@ -14,16 +14,25 @@ from cosim.scenario_file import (
 
 __all__ = ["HELP", "add_arguments", "run"]
 
-HELP = "check a scenario file and print a one-line summary"
+HELP = "check a scenario or campaign file and print a one-line summary"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("file", metavar="FILE", help="scenario YAML file")
+    parser.add_argument("file", metavar="FILE", help="scenario or campaign YAML file")
 
 
 def run(args: argparse.Namespace) -> int:
     """Print ``OK <summary>`` and return 0; a bad file raises (the CLI prints it, exit 2)."""
     raw = read_scenario_dict(args.file)
+    if isinstance(raw, dict) and "scenarios" in raw:  # a campaign names its base scenarios
+        from cosim.campaign import load_campaign
+
+        campaign = load_campaign(args.file)
+        n_axes = len(campaign.axes)
+        sys.stdout.write(
+            f"OK {args.file}: {campaign.name}: campaign of {len(campaign.runs)} runs, {n_axes} axes\n"
+        )
+        return 0
     scenario = parse_scenario(raw, args.file)
     check_controller_options(scenario, raw)
     sys.stdout.write(f"OK {args.file}: {scenario_summary(scenario)}\n")
