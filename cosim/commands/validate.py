@@ -28,9 +28,9 @@ def run(args: argparse.Namespace) -> int:
         from cosim.campaign import load_campaign
 
         campaign = load_campaign(args.file)
-        n_axes = len(campaign.axes)
+        n_runs, n_axes = len(campaign.runs), len(campaign.axes)
         sys.stdout.write(
-            f"OK {args.file}: {campaign.name}: campaign of {len(campaign.runs)} runs, {n_axes} axes\n"
+            f"OK {args.file}: {campaign.name}: campaign of {n_runs} runs, {n_axes} axes\n"
         )
         return 0
     scenario = parse_scenario(raw, args.file)
