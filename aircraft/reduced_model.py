@@ -34,8 +34,12 @@ solved in closed form. Every derivative is affine in the controls (alpha-dot inc
 :func:`control_affine` exposes exactly as Eq. 18's ``x_dot = f0(x) + g0(x) u`` for x = [q, V].
 
 The numerical core (:func:`derivatives_scalar`, :func:`control_affine_scalar`) works on plain
-floats and a flat tuple of parameters (:func:`pack_params`), so it allocates nothing and could be
-compiled as it is; :func:`derivatives` and :func:`control_affine` are array wrappers.
+floats and a flat tuple of parameters (:func:`pack_params`), so it allocates nothing;
+:func:`derivatives` and :func:`control_affine` are array wrappers. :data:`derivatives_kernel` and
+:data:`control_affine_kernel` are the same two functions compiled by numba where available
+(:mod:`aircraft._jit`), for the other kernels to call; they also accept the parameters as a
+float64 array (:func:`pack_params_array`), which crosses into compiled code much faster than a
+36-element tuple.
 """
 
 from __future__ import annotations
@@ -44,6 +48,8 @@ import math
 
 import numpy as np
 
+from aircraft import atmosphere
+from aircraft._jit import compiled
 from aircraft.atmosphere import density_core_kgpm3
 from aircraft.b747_params import B747Params
 
@@ -63,10 +69,13 @@ __all__ = [
     "Q",
     "V",
     "control_affine",
+    "control_affine_kernel",
     "control_affine_scalar",
     "derivatives",
+    "derivatives_kernel",
     "derivatives_scalar",
     "pack_params",
+    "pack_params_array",
 ]
 
 # State indices: [m/s, rad, rad/s, rad, m].
@@ -136,6 +145,11 @@ def pack_params(params: B747Params) -> tuple[float, ...]:
     Pack once and pass the tuple to the scalar core in a loop.
     """
     return tuple(float(getattr(params, name)) for name in PACKED_FIELDS)
+
+
+def pack_params_array(params: B747Params) -> np.ndarray:
+    """:func:`pack_params` as a float64 array of shape (36,), for the compiled kernels."""
+    return np.array(pack_params(params), dtype=np.float64)
 
 
 def derivatives_scalar(
@@ -356,3 +370,12 @@ def control_affine(state: np.ndarray, params: B747Params) -> tuple[np.ndarray, n
     f0 = np.array(r[0:2])
     g0 = np.array(r[2:10]).reshape(2, 4)
     return f0, g0
+
+
+# Compiled twins (the functions themselves without numba). The ISA density is compiled from
+# aircraft.atmosphere's own source, so the model and the atmosphere stay single-sourced.
+_density_kernel = compiled(
+    density_core_kgpm3, _temperature_pressure=compiled(atmosphere._temperature_pressure)
+)
+derivatives_kernel = compiled(derivatives_scalar, density_core_kgpm3=_density_kernel)
+control_affine_kernel = compiled(control_affine_scalar, density_core_kgpm3=_density_kernel)

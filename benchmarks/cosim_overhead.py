@@ -1,119 +1,147 @@
-"""Cost of stepping the JSBSim truth plant, in microseconds per loop step.
+"""Cost of the co-simulation over bare JSBSim stepping of the project's 747, in one process.
 
-Trims the project's 747 (``ftac747``) at 7000 m, 230 m/s and flies it for ``--seconds`` of
-simulated time at the loop rate with fixed (trim) commands and healthy actuators, two ways:
+Side by side, for the same simulated time at the same rate:
 
-* ``bare``: ``FGFDMExec.run()`` called ``k`` times per loop step, nothing else (what JSBSim
-  itself costs; ``k`` JSBSim frames per loop step, see :func:`cosim.jsbsim_plant.jsbsim_substeps`);
-* ``plant``: :meth:`cosim.jsbsim_plant.JSBSimPlant.step` (commands and fault stage written
-  through cached property nodes, the ``k`` frames, and the :class:`cosim.plant.PlantOutput`
-  read back).
+* **bare JSBSim**: the project's aircraft (:class:`cosim.jsbsim_plant.JSBSimPlant`, trimmed at
+  the scenario's initial condition), then only ``FGFDMExec.run()`` in a loop, as many frames as
+  the plant runs for the scenario (``substeps`` frames per control step);
+* **plant alone**: :meth:`cosim.jsbsim_plant.JSBSimPlant.step` with the trim commands and
+  healthy actuators (commands and fault stage written through cached property nodes, the
+  frames, the :class:`cosim.plant.PlantOutput` read back): the plant's own Python overhead;
+* **co-simulation**: :func:`cosim.loop.simulate` of the scenario on the JSBSim plant with
+  SCFNN-SMC: sensors (noise), the controller, the fault stage, the plant's property writes and
+  reads, departure checks and logging (the loop's own ``wall_time_s``).
 
-The difference is the plant's Python overhead. Prints one line per case and, last, one JSON
-object with the figures. The closed-loop half (controller in the loop) is measured elsewhere.
+Both are best of ``--repeat`` after one warm-up; the ratio is co-simulation over bare. Default
+scenario: the paper's Scenario II (faults, sensor noise; uncertainty off, so the comparison is
+about cost, not about whether the perturbed 6-DOF airframe stays trimmed). With ``--profile``
+one co-simulation run is profiled (cProfile). Prints its figures and, as the last line, one
+JSON object.
 
-Usage: ``python benchmarks/cosim_overhead.py [--rate-hz 100] [--seconds 30] [--repeat 3]
-[--actuator-model ideal|realistic]``
+Usage: ``python benchmarks/cosim_overhead.py [--scenario FILE] [--repeat R] [--profile]``
 """
 
 from __future__ import annotations
 
 import argparse
+import cProfile
+import io
 import json
+import pstats
 import time
+from pathlib import Path
 
 import numpy as np
 
-from cosim.jsbsim_plant import JSBSimPlant
-from cosim.plant import FaultState, FlightCondition
+from cosim.jsbsim_plant import JSBSimPlant  # sets JSBSIM_DEBUG=0 before any FGFDMExec
+from cosim.loop import simulate
+from cosim.plant import FaultState
+from cosim.scenario_file import load_scenario
 
-__all__ = ["main", "time_bare", "time_plant"]
+__all__ = ["bare_jsbsim_s", "cosim_s", "main", "plant_step_s"]
 
-CRUISE = FlightCondition(altitude_m=7000.0, airspeed_mps=230.0)
-
-
-def _trimmed(rate_hz: float, actuator_model: str) -> tuple[JSBSimPlant, np.ndarray]:
-    plant = JSBSimPlant(dt_s=1.0 / rate_hz, actuator_model=actuator_model)
-    tp = plant.reset(CRUISE)
-    commands = np.r_[tp.controls[:3], np.full(4, tp.thrust_n_per_engine)]
-    return plant, commands
+_DEFAULT_SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "paper_scenario_2.yaml"
+TARGET_RATIO = 3.0  # issue 8: co-simulation at most 3x the cost of bare JSBSim stepping
 
 
-def time_bare(rate_hz: float, seconds: float, actuator_model: str) -> float:
-    """Microseconds per loop step of ``FGFDMExec.run()`` alone (``k`` frames per step)."""
-    plant, _ = _trimmed(rate_hz, actuator_model)
+def bare_jsbsim_s(scenario, steps: int) -> tuple[float, int]:
+    """Wall time of ``steps`` control periods of bare ``run()`` calls, and the frame count."""
+    plant = JSBSimPlant(dt_s=scenario.dt_s, actuator_model=scenario.actuator_model)
     try:
+        plant.reset(scenario.initial)
         fdm = plant.jsbsim_exec
+        frames = steps * plant.substeps_
         run = fdm.run
-        k = plant.substeps_
-        steps = round(seconds * rate_hz)
-        start = time.perf_counter_ns()
-        for _ in range(steps):
-            for _ in range(k):
-                run()
-        return (time.perf_counter_ns() - start) / steps / 1e3
+        t0 = time.perf_counter()
+        for _ in range(frames):
+            run()
+        return time.perf_counter() - t0, frames
     finally:
         plant.close()
 
 
-def time_plant(rate_hz: float, seconds: float, actuator_model: str) -> float:
-    """Microseconds per :meth:`JSBSimPlant.step` with fixed commands and healthy actuators."""
-    plant, commands = _trimmed(rate_hz, actuator_model)
+def plant_step_s(scenario, steps: int) -> float:
+    """Wall time of ``steps`` plant steps at the trim commands with healthy actuators."""
+    plant = JSBSimPlant(dt_s=scenario.dt_s, actuator_model=scenario.actuator_model)
     try:
+        trim = plant.reset(scenario.initial)
+        commands = np.r_[trim.controls[:3], np.full(4, trim.thrust_n_per_engine)]
         faults = FaultState.healthy()
         step = plant.step
-        steps = round(seconds * rate_hz)
-        start = time.perf_counter_ns()
+        t0 = time.perf_counter()
         for _ in range(steps):
             step(commands, faults)
-        return (time.perf_counter_ns() - start) / steps / 1e3
+        return time.perf_counter() - t0
     finally:
         plant.close()
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rate-hz", type=float, default=100.0, help="loop rate (Hz)")
-    parser.add_argument("--seconds", type=float, default=30.0, help="simulated time per run")
-    parser.add_argument("--repeat", type=int, default=3, help="runs per case (best is kept)")
-    parser.add_argument("--actuator-model", choices=("ideal", "realistic"), default="ideal")
-    args = parser.parse_args(argv)
+def cosim_s(scenario, controller: str) -> tuple[float, int, bool]:
+    """Loop wall time, logged steps and departure flag of one co-simulation run."""
+    result = simulate(scenario, controller, plant="jsbsim")
+    return result.wall_time_s, result.n_logged, result.departed
 
-    probe = JSBSimPlant(dt_s=1.0 / args.rate_hz)
-    k, jsb_dt = probe.substeps_, probe.jsbsim_dt_s_
-    probe.close()
-    bare = min(
-        time_bare(args.rate_hz, args.seconds, args.actuator_model) for _ in range(args.repeat)
-    )
-    plant = min(
-        time_plant(args.rate_hz, args.seconds, args.actuator_model) for _ in range(args.repeat)
-    )
-    print(
-        f"loop {args.rate_hz:g} Hz, JSBSim {1.0 / jsb_dt:g} Hz ({k} frame(s) per step), "
-        f"{args.seconds:g} s simulated, best of {args.repeat}"
-    )
-    print(
-        f"  bare  FGFDMExec.run() x {k}: {bare:8.2f} us per loop step ({bare / k:.2f} us per frame)"
-    )
-    print(
-        f"  plant JSBSimPlant.step():  {plant:8.2f} us per loop step "
-        f"(Python overhead {plant - bare:.2f} us)"
-    )
-    print(
-        json.dumps(
-            {
-                "rate_hz": args.rate_hz,
-                "jsbsim_frames_per_step": k,
-                "seconds": args.seconds,
-                "actuator_model": args.actuator_model,
-                "bare_us_per_step": round(bare, 3),
-                "plant_us_per_step": round(plant, 3),
-                "overhead_us_per_step": round(plant - bare, 3),
-            }
-        )
-    )
-    return 0
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scenario", default=str(_DEFAULT_SCENARIO), help="scenario YAML file")
+    parser.add_argument("--controller", default="scfnn", help="controller name")
+    parser.add_argument("--repeat", type=int, default=3, help="timed runs of each (best kept)")
+    parser.add_argument("--keep-uncertainty", action="store_true",
+                        help="keep the scenario's Eq. 17 perturbation")  # fmt: skip
+    parser.add_argument("--profile", action="store_true", help="print a cProfile of one run")
+    args = parser.parse_args()
+    scenario = load_scenario(args.scenario).with_changes(plant="jsbsim")
+    if not args.keep_uncertainty:
+        scenario = scenario.with_changes(uncertainty={})
+
+    cosim_s(scenario, args.controller)  # warm-up: kernels, JSBSim files in the OS cache
+    co = [cosim_s(scenario, args.controller) for _ in range(max(1, args.repeat))]
+    co_wall = min(c[0] for c in co)
+    steps, departed = co[0][1], co[0][2]
+    bare_jsbsim_s(scenario, steps)
+    bare = [bare_jsbsim_s(scenario, steps) for _ in range(max(1, args.repeat))]
+    bare_wall = min(b[0] for b in bare)
+    frames = bare[0][1]
+    plant_wall = min(plant_step_s(scenario, steps) for _ in range(max(1, args.repeat)))
+    ratio = co_wall / bare_wall
+    simulated = steps * scenario.dt_s
+    print(f"scenario {Path(args.scenario).name} on jsbsim, {args.controller}, {simulated:g} s at "
+          f"{scenario.rate_hz:g} Hz: {steps} control steps, {frames} JSBSim frames"
+          f"{' (departed early)' if departed else ''}")  # fmt: skip
+    print(f"bare JSBSim    : {bare_wall * 1e3:8.1f} ms  {bare_wall / steps * 1e6:7.2f} us/step  "
+          f"{bare_wall / frames * 1e6:6.2f} us/frame")  # fmt: skip
+    print(f"plant alone    : {plant_wall * 1e3:8.1f} ms  {plant_wall / steps * 1e6:7.2f} us/step  "
+          f"(plant overhead {(plant_wall - bare_wall) / steps * 1e6:.2f} us/step)")  # fmt: skip
+    print(f"co-simulation  : {co_wall * 1e3:8.1f} ms  {co_wall / steps * 1e6:7.2f} us/step")
+    print(f"ratio          : {ratio:.2f}x  (target <= {TARGET_RATIO:g}x: "
+          f"{'met' if ratio <= TARGET_RATIO else 'MISSED'})")  # fmt: skip
+    if args.profile:
+        profiler = cProfile.Profile()
+        profiler.enable()
+        simulate(scenario, args.controller, plant="jsbsim")
+        profiler.disable()
+        text = io.StringIO()
+        pstats.Stats(profiler, stream=text).sort_stats("tottime").print_stats(20)
+        print(text.getvalue())
+    print(json.dumps({
+        "benchmark": "cosim_overhead",
+        "scenario": Path(args.scenario).name,
+        "controller": args.controller,
+        "simulated_s": simulated,
+        "steps": steps,
+        "jsbsim_frames": frames,
+        "departed": departed,
+        "bare_jsbsim_s": round(bare_wall, 6),
+        "cosim_s": round(co_wall, 6),
+        "plant_s": round(plant_wall, 6),
+        "bare_us_per_step": round(bare_wall / steps * 1e6, 3),
+        "plant_us_per_step": round(plant_wall / steps * 1e6, 3),
+        "cosim_us_per_step": round(co_wall / steps * 1e6, 3),
+        "ratio": round(ratio, 3),
+        "target_ratio": TARGET_RATIO,
+    }))  # fmt: skip
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    main()

@@ -13,6 +13,9 @@ Two actuator models:
 Override modes behave the same in both models, because they describe the hardware, not the
 servo loop: ``MODE_STUCK`` holds the position; ``MODE_HARDOVER_POS``/``NEG`` drives to the upper
 or lower position limit at the rate limit; ``MODE_FLOAT`` reads position 0 (no force).
+
+:func:`actuator_step` is the per-step arithmetic on preallocated arrays, written so that numba
+can compile it (:data:`actuator_step_kernel`, used by the reduced plant's compiled step).
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from aircraft._jit import compiled
 from aircraft.actuator_limits import ACTUATOR_LIMITS, ActuatorLimits
 from aircraft.errors import FtacError
 from cosim.plant import (
@@ -37,7 +41,10 @@ from cosim.plant import (
 
 __all__ = [
     "ACTUATOR_MODELS",
+    "LIMIT_ROWS",
     "ActuatorBank",
+    "actuator_step",
+    "actuator_step_kernel",
     "expand_controller_commands",
     "to_controller_space",
 ]
@@ -74,6 +81,67 @@ def to_controller_space(positions: np.ndarray) -> np.ndarray:
     return np.array([positions[0], positions[1], positions[2], float(np.mean(positions[ENGINES]))])
 
 
+# Rows of the (4, n) limits table that actuator_step reads, per actuator.
+LIMIT_ROWS: tuple[str, ...] = ("position_min", "position_max", "max_step", "lag_blend")
+
+
+def actuator_step(
+    positions: np.ndarray,
+    commands: np.ndarray,
+    gain: np.ndarray,
+    bias: np.ndarray,
+    mode: np.ndarray,
+    table: np.ndarray,
+    realistic: bool,
+) -> None:
+    """Move every actuator over one step, in place (see the module docstring).
+
+    Parameters
+    ----------
+    positions : numpy.ndarray, shape (n,)
+        Positions now (deg, N); overwritten with the positions after the step.
+    commands : numpy.ndarray, shape (n,)
+        Commanded positions (deg, N).
+    gain, bias, mode : numpy.ndarray, shape (n,)
+        The fault state (:class:`~cosim.plant.FaultState`): gain, bias (deg, N), int mode.
+    table : numpy.ndarray, shape (4, n)
+        Rows :data:`LIMIT_ROWS`: position limits (deg, N), largest change per step
+        (``rate_max * dt``) and the first-order lag's blend factor ``1 - exp(-dt / tau)``.
+    realistic : bool
+        Realistic model (limits, lag) rather than the ideal one.
+    """
+    for i in range(positions.shape[0]):
+        held = positions[i]
+        max_step = table[2, i]
+        target = gain[i] * commands[i] + bias[i]  # Eq. 19
+        if realistic:
+            # Comparisons rather than min/max so that NaN passes through, as with np.clip.
+            if target < table[0, i]:
+                target = table[0, i]
+            elif target > table[1, i]:
+                target = table[1, i]
+            move = (target - held) * table[3, i]
+            if move < -max_step:
+                move = -max_step
+            elif move > max_step:
+                move = max_step
+            new = held + move
+        else:
+            new = target
+        kind = mode[i]
+        if kind == MODE_STUCK:
+            new = held
+        elif kind == MODE_HARDOVER_POS or kind == MODE_HARDOVER_NEG:
+            stop = table[1, i] if kind == MODE_HARDOVER_POS else table[0, i]
+            new = held + min(max(stop - held, -max_step), max_step)
+        elif kind == MODE_FLOAT:
+            new = 0.0
+        positions[i] = new
+
+
+actuator_step_kernel = compiled(actuator_step)
+
+
 class ActuatorBank:
     """The seven pitch actuators and engines of the reduced plant.
 
@@ -92,6 +160,8 @@ class ActuatorBank:
     positions : numpy.ndarray, shape (7,)
         Current positions (deg, N), indexed by ``ACTUATOR_NAMES``; overwritten in place by
         :meth:`step`.
+    table : numpy.ndarray, shape (4, 7)
+        Limits per actuator, rows :data:`LIMIT_ROWS` (see :func:`actuator_step`).
     """
 
     def __init__(
@@ -110,7 +180,7 @@ class ActuatorBank:
         table = ACTUATOR_LIMITS if limits is None else limits
         self.dt_s = float(dt_s)
         self.model = model
-        self._realistic = model == "realistic"
+        self.realistic = model == "realistic"
         self.position_min = np.array([table[a].position_min for a in ACTUATOR_NAMES])
         self.position_max = np.array([table[a].position_max for a in ACTUATOR_NAMES])
         self.max_step = np.array([table[a].rate_max for a in ACTUATOR_NAMES]) * self.dt_s
@@ -123,9 +193,10 @@ class ActuatorBank:
                 for a in ACTUATOR_NAMES
             ]
         )
-        self._neg_max_step = -self.max_step
+        self.table = np.ascontiguousarray(
+            np.stack([self.position_min, self.position_max, self.max_step, self.lag_blend])
+        )
         self.positions = np.zeros(N_ACTUATORS)
-        self._target = np.zeros(N_ACTUATORS)
 
     def reset(self, positions: np.ndarray) -> None:
         """Place every actuator at ``positions`` (shape (7,), deg and N), at rest."""
@@ -146,32 +217,13 @@ class ActuatorBank:
         numpy.ndarray, shape (7,)
             :attr:`positions` after the step (the same array, updated in place).
         """
-        pos = self.positions
-        target = self._target
-        np.multiply(faults.gain, commands, out=target)
-        target += faults.bias
-        modes = faults.mode
-        overridden = np.count_nonzero(modes)
-        if overridden:
-            held = pos.copy()
-        if self._realistic:
-            np.clip(target, self.position_min, self.position_max, out=target)
-            target -= pos
-            target *= self.lag_blend
-            np.clip(target, self._neg_max_step, self.max_step, out=target)
-            pos += target
-        else:
-            pos[:] = target
-        if overridden:
-            for i in np.flatnonzero(modes):
-                mode = modes[i]
-                if mode == MODE_STUCK:
-                    pos[i] = held[i]
-                elif mode == MODE_HARDOVER_POS or mode == MODE_HARDOVER_NEG:
-                    up = mode == MODE_HARDOVER_POS
-                    stop = self.position_max[i] if up else self.position_min[i]
-                    move = min(max(stop - held[i], -self.max_step[i]), self.max_step[i])
-                    pos[i] = held[i] + move
-                elif mode == MODE_FLOAT:
-                    pos[i] = 0.0
-        return pos
+        actuator_step_kernel(
+            self.positions,
+            np.asarray(commands, dtype=np.float64),
+            faults.gain,
+            faults.bias,
+            faults.mode,
+            self.table,
+            self.realistic,
+        )
+        return self.positions

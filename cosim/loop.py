@@ -20,7 +20,6 @@ import time
 import numpy as np
 
 from aircraft.errors import FtacError
-from cosim.actuators import expand_controller_commands
 from cosim.departure import DepartureMonitor
 from cosim.faults import FaultSchedule
 from cosim.metrics import compute_metrics
@@ -43,6 +42,9 @@ __all__ = ["SENSOR_STREAM", "run_loop", "simulate"]
 SENSOR_STREAM = 0  # index of the sensor-noise child of the run's SeedSequence
 _N_STREAMS = 2  # stream 1 is reserved for random parameter draws
 _DEG = 180.0 / math.pi
+# Factors from the SI values the loop records to the logged units of TRUTH_COLUMNS followed by
+# MEASURED_COLUMNS (theta, q, V, alpha, h, phi, beta; theta, q, V, alpha, h).
+_STATE_FACTORS = (_DEG, _DEG, 1.0, _DEG, 1.0, _DEG, _DEG, _DEG, _DEG, 1.0, _DEG, 1.0)
 
 
 def _progress_bar(total: int, enabled: bool, label: str):
@@ -143,10 +145,8 @@ def run_loop(
     names = column_names()
     col = {name: j for j, name in enumerate(names)}
     log = np.full((n, len(names)), np.nan)
-    # Column blocks filled in one slice each step.
     j_ref = col[REFERENCE_COLUMNS[0]]
     j_truth = col[TRUTH_COLUMNS[0]]
-    j_meas = col[MEASURED_COLUMNS[0]]
     j_cmd = col["cmd_elevator_inner"]
     j_pos = col["pos_elevator_inner"]
     j_gain = col["fault_gain_elevator_inner"]
@@ -170,6 +170,12 @@ def run_loop(
     departure_reason: str | None = None
     departure_time: float | None = None
     n_logged = n
+    # Per-step records, turned into the log's columns once after the loop: appending a tuple
+    # costs far less than writing a numpy row slice each step.
+    states: list[tuple[float, ...]] = []  # truth (SI) then measured (SI), 12 values
+    commands: list[list[float]] = []  # controller-space commands (4,)
+    positions: list[np.ndarray] = []  # actuator positions after the step (7,)
+    diag_block = np.full((n, n_diag), np.nan)
     # Fault state rows are written only where it changes: (first row, gain, bias, mode).
     fault_changes: list[tuple[int, np.ndarray, np.ndarray, np.ndarray]] = []
     fault_version = -1
@@ -179,53 +185,50 @@ def run_loop(
     # Local names for the hot loop (attribute lookups cost as much as the arithmetic).
     measure = sensors.measure
     fault_state = schedule.state
+    # Optional fast path of the controller contract: diagnostics written into a row directly.
+    step_into = getattr(controller, "step_into", None)
     step_ctrl = controller.step
     diagnostics = controller.diagnostics
     get_diag = operator.itemgetter(*DIAGNOSTIC_NAMES)
     step_plant = plant.step
     check = monitor.check
     isfinite = math.isfinite
-    j_state_end = j_meas + len(MEASURED_COLUMNS)
-    j_cmd_end = j_cmd + N_ACTUATORS
-    j_pos_end = j_pos + N_ACTUATORS
-    j_diag_end = j_diag + n_diag
+    add_state = states.append
+    add_command = commands.append
+    add_position = positions.append
     for k in range(n):
         t = k * dt
         meas = measure(out)
-        u4 = step_ctrl(t, meas, Command(theta_c[k], theta_dc[k], v_c[k], v_dc[k], theta_ddc[k]))
-        expand_controller_commands(u4, u7)
+        cmd = Command(theta_c[k], theta_dc[k], v_c[k], v_dc[k], theta_ddc[k])
+        if step_into is not None:
+            u4 = step_into(t, meas, cmd, diag_block[k]).tolist()
+        else:
+            u4 = np.asarray(step_ctrl(t, meas, cmd), dtype=float).tolist()
+            diag = diagnostics()
+            try:
+                diag_block[k] = get_diag(diag)
+            except KeyError:  # a controller that reports only some diagnostics
+                diag_block[k] = [diag.get(d, math.nan) for d in DIAGNOSTIC_NAMES]
+        u0, u1, u2, u3 = u4
+        u7[0] = u0
+        u7[1] = u1
+        u7[2] = u2
+        u7[3:] = u3  # every engine gets the per-engine thrust (cosim.actuators)
         faults = fault_state(t, out.actuator_positions)
         if schedule.version != fault_version:
             fault_version = schedule.version
             fault_changes.append((k, faults.gain.copy(), faults.bias.copy(), faults.mode.copy()))
-        row = log[k]
-        row[j_truth:j_state_end] = (
-            out.theta_rad * _DEG,
-            out.q_radps * _DEG,
-            out.airspeed_mps,
-            out.alpha_rad * _DEG,
-            out.altitude_m,
-            out.phi_rad * _DEG,
-            out.beta_rad * _DEG,
-            meas.theta_rad * _DEG,
-            meas.q_radps * _DEG,
-            meas.airspeed_mps,
-            meas.alpha_rad * _DEG,
-            meas.altitude_m,
-        )
-        row[j_cmd:j_cmd_end] = u7
-        diag = diagnostics()
-        try:
-            row[j_diag:j_diag_end] = get_diag(diag)
-        except KeyError:  # a controller that reports only some diagnostics
-            row[j_diag:j_diag_end] = [diag.get(d, math.nan) for d in DIAGNOSTIC_NAMES]
-        if not (isfinite(u4[0]) and isfinite(u4[1]) and isfinite(u4[2]) and isfinite(u4[3])):
+        add_state((out.theta_rad, out.q_radps, out.airspeed_mps, out.alpha_rad, out.altitude_m,
+                   out.phi_rad, out.beta_rad, meas.theta_rad, meas.q_radps, meas.airspeed_mps,
+                   meas.alpha_rad, meas.altitude_m))  # fmt: skip
+        add_command(u4)
+        if not (isfinite(u0) and isfinite(u1) and isfinite(u2) and isfinite(u3)):
             departure_reason = "non-finite controller command"
             departure_time = t
             n_logged = k + 1
             break
         out = step_plant(u7, faults)
-        row[j_pos:j_pos_end] = out.actuator_positions
+        add_position(out.actuator_positions)
         reason = check(out)
         if reason is not None:
             departure_reason = reason
@@ -239,6 +242,17 @@ def run_loop(
         bar.close()
 
     log = log[:n_logged]
+    # Truth and measured block: SI -> logged units (deg for angles), as in TRUTH_COLUMNS and
+    # MEASURED_COLUMNS (the metres and m/s columns keep factor 1).
+    block = np.array(states, dtype=float).reshape(-1, len(TRUTH_COLUMNS) + len(MEASURED_COLUMNS))
+    for i, factor in enumerate(_STATE_FACTORS):
+        log[: len(block), j_truth + i] = block[:, i] * factor if factor != 1.0 else block[:, i]
+    cmd_block = np.array(commands, dtype=float).reshape(-1, 4)
+    log[: len(cmd_block), j_cmd : j_cmd + 3] = cmd_block[:, :3]
+    log[: len(cmd_block), j_cmd + 3 : j_cmd + N_ACTUATORS] = cmd_block[:, 3:4]
+    if positions:
+        log[: len(positions), j_pos : j_pos + N_ACTUATORS] = np.array(positions)
+    log[:, j_diag : j_diag + n_diag] = diag_block[:n_logged]
     for i, (k0, gain, bias, mode) in enumerate(fault_changes):
         k1 = fault_changes[i + 1][0] if i + 1 < len(fault_changes) else n_logged
         log[k0:k1, j_gain : j_gain + N_ACTUATORS] = gain

@@ -7,6 +7,9 @@ moves its actuators through :class:`~cosim.actuators.ActuatorBank` (fault stage,
 or realistic actuator model), and integrates the state with fixed-step classical RK4 at the loop
 rate, the actuator positions held over the step. The model's thrust input is the mean of the
 four engines' thrust (the model has one thrust term for all engines).
+
+One step is one call of :func:`plant_step` (actuators, then RK4) on the plant's preallocated
+arrays, compiled by numba where available (:mod:`aircraft._jit`).
 """
 
 from __future__ import annotations
@@ -16,16 +19,22 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from aircraft._jit import COMPILED, compiled
 from aircraft.b747_params import B747Params
 from aircraft.errors import FtacError
 from aircraft.perturbation import perturb
-from aircraft.reduced_model import derivatives_scalar, pack_params
+from aircraft.reduced_model import (
+    derivatives_kernel,
+    derivatives_scalar,
+    pack_params,
+    pack_params_array,
+)
 from aircraft.trim import trim_reduced
 from aircraft.trim_point import TrimPoint
-from cosim.actuators import ActuatorBank
+from cosim.actuators import ActuatorBank, actuator_step, actuator_step_kernel
 from cosim.plant import ENGINES, N_ACTUATORS, FaultState, FlightCondition, PlantOutput
 
-__all__ = ["ReducedPlant", "rk4_step"]
+__all__ = ["ReducedPlant", "plant_step", "plant_step_kernel", "rk4_step", "rk4_step_kernel"]
 
 
 def rk4_step(
@@ -54,8 +63,8 @@ def rk4_step(
     """
     v, a, q, th, h = state
     ie, oe, st, thr = controls
-    f = derivatives_scalar
     half = 0.5 * dt_s
+    f = derivatives_scalar
     k1 = f(v, a, q, th, h, ie, oe, st, thr, params)
     k2 = f(v + half * k1[0], a + half * k1[1], q + half * k1[2], th + half * k1[3],
            h + half * k1[4], ie, oe, st, thr, params)  # fmt: skip
@@ -71,6 +80,61 @@ def rk4_step(
         th + w * (k1[3] + 2.0 * (k2[3] + k3[3]) + k4[3]),
         h + w * (k1[4] + 2.0 * (k2[4] + k3[4]) + k4[4]),
     )
+
+
+rk4_step_kernel = compiled(rk4_step, derivatives_scalar=derivatives_kernel)
+
+
+def plant_step(
+    state: np.ndarray,
+    positions: np.ndarray,
+    commands: np.ndarray,
+    gain: np.ndarray,
+    bias: np.ndarray,
+    mode: np.ndarray,
+    table: np.ndarray,
+    realistic: bool,
+    params: np.ndarray | tuple[float, ...],
+    dt_s: float,
+) -> None:
+    """One plant step in place: the actuators move, then the state is integrated with them held.
+
+    Parameters
+    ----------
+    state : numpy.ndarray, shape (5,)
+        ``[V m/s, alpha rad, q rad/s, theta rad, h m]``; overwritten with the state after
+        ``dt_s``.
+    positions : numpy.ndarray, shape (7,)
+        Actuator positions (deg, N), indexed by ``ACTUATOR_NAMES``; overwritten.
+    commands, gain, bias, mode, table, realistic
+        As in :func:`cosim.actuators.actuator_step`.
+    params : numpy.ndarray of shape (36,) or tuple of float
+        From :func:`aircraft.reduced_model.pack_params_array` (or ``pack_params``).
+    dt_s : float
+        Step, s.
+    """
+    actuator_step(positions, commands, gain, bias, mode, table, realistic)
+    # The model's single thrust input is the mean engine thrust (engines are entries 3-6).
+    # float() is free when compiled and keeps plain Python on fast floats, not numpy scalars.
+    p = positions
+    controls = (
+        float(p[0]),
+        float(p[1]),
+        float(p[2]),
+        0.25 * (float(p[3]) + float(p[4]) + float(p[5]) + float(p[6])),
+    )
+    x0 = (float(state[0]), float(state[1]), float(state[2]), float(state[3]), float(state[4]))
+    x = rk4_step(x0, controls, params, dt_s)
+    state[0] = x[0]
+    state[1] = x[1]
+    state[2] = x[2]
+    state[3] = x[3]
+    state[4] = x[4]
+
+
+plant_step_kernel = compiled(
+    plant_step, actuator_step=actuator_step_kernel, rk4_step=rk4_step_kernel
+)
 
 
 class ReducedPlant:
@@ -110,9 +174,11 @@ class ReducedPlant:
         self.actuator_model = actuator_model
         nominal = B747Params() if params is None else params
         self.params_ = perturb(nominal, dict(uncertainty or {}))
-        self._packed = pack_params(self.params_)
+        # The compiled step takes the parameters as an array (cheap to pass in); plain Python
+        # reads a tuple of floats faster than numpy scalars.
+        self._packed = pack_params_array(self.params_) if COMPILED else pack_params(self.params_)
         self._bank = ActuatorBank(self.dt_s, actuator_model)
-        self._state = (math.nan,) * 5
+        self._state = np.full(5, math.nan)
         self._t_s = 0.0
         self._k = 0
         self.trim_: TrimPoint | None = None
@@ -133,7 +199,7 @@ class ReducedPlant:
             elevator_deg=condition.elevator_deg,
         )
         self.trim_ = trim
-        self._state = tuple(float(x) for x in trim.state)
+        self._state[:] = [float(x) for x in trim.state]
         positions = np.empty(N_ACTUATORS)
         positions[0] = trim.elevator_inner_deg
         positions[1] = trim.elevator_outer_deg
@@ -159,10 +225,19 @@ class ReducedPlant:
         PlantOutput
             True state at the end of the step.
         """
-        p = self._bank.step(commands, faults).tolist()
-        # The model's single thrust input is the mean engine thrust (engines are entries 3-6).
-        controls = (p[0], p[1], p[2], 0.25 * (p[3] + p[4] + p[5] + p[6]))
-        self._state = rk4_step(self._state, controls, self._packed, self.dt_s)
+        bank = self._bank
+        plant_step_kernel(
+            self._state,
+            bank.positions,
+            np.asarray(commands, dtype=np.float64),
+            faults.gain,
+            faults.bias,
+            faults.mode,
+            bank.table,
+            bank.realistic,
+            self._packed,
+            self.dt_s,
+        )
         self._k += 1
         # Time from the step count, so it never drifts from k * dt by accumulated rounding.
         self._t_s = self._k * self.dt_s
@@ -170,7 +245,7 @@ class ReducedPlant:
 
     def output(self) -> PlantOutput:
         """The true state now (lateral-directional fields are zero on this plant)."""
-        v, a, q, th, h = self._state
+        v, a, q, th, h = self._state.tolist()
         return PlantOutput(
             t_s=self._t_s,
             airspeed_mps=v,

@@ -15,12 +15,17 @@ distribution (elevators at 0, stabilizer carrying the trim moment). The result i
 position limits afterwards; clipping breaks ``g0 u = v`` only when a limit is reached.
 
 Row scaling of ``g0`` and ``v`` (e.g. expressing ``q_dot`` in deg/s^2) does not change ``u``.
+
+:func:`allocate_pair` is the two-row case on plain floats and sequences, written so that numba
+can compile it (:data:`allocate_pair_kernel`, called from the sliding-mode controller's compiled
+step); :class:`Allocator` calls the plain function.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from aircraft._jit import compiled
 from aircraft.actuator_limits import ACTUATOR_LIMITS
 from aircraft.errors import FtacError
 
@@ -28,6 +33,8 @@ __all__ = [
     "CONTROLLER_ACTUATORS",
     "Allocator",
     "allocate",
+    "allocate_pair",
+    "allocate_pair_kernel",
     "controller_limits",
     "weighted_pseudo_inverse",
     "weights_from_limits",
@@ -130,6 +137,64 @@ def allocate(
     return u
 
 
+def allocate_pair(g_row0, g_row1, v0: float, v1: float, winv, u_pref, lower, upper, out) -> int:
+    """Weighted least-effort solution of a two-row ``g0 u = v`` about ``u_pref``, then clipped.
+
+    Parameters
+    ----------
+    g_row0, g_row1 : sequence of float, length n
+        The two rows of ``g0``.
+    v0, v1 : float
+        Demanded virtual controls, units of the rows.
+    winv : sequence of float, length n
+        Inverse weights ``1 / W_i``.
+    u_pref, lower, upper : sequence of float, length n
+        Preferred point and position limits.
+    out : mutable sequence of float, length n
+        Receives the commands (left untouched when the matrix is rank deficient).
+
+    Returns
+    -------
+    int
+        -1 when ``g0`` is rank deficient, 1 when a command was clipped, 0 otherwise.
+    """
+    n = len(u_pref)
+    a00 = 0.0
+    a01 = 0.0
+    a11 = 0.0
+    r0 = v0
+    r1 = v1
+    for i in range(n):
+        g0i = g_row0[i]
+        g1i = g_row1[i]
+        wi = winv[i]
+        ui = u_pref[i]
+        a00 += wi * g0i * g0i
+        a01 += wi * g0i * g1i
+        a11 += wi * g1i * g1i
+        r0 -= g0i * ui
+        r1 -= g1i * ui
+    det = a00 * a11 - a01 * a01
+    if not det > 1e-300 * (a00 * a11 + 1e-300):
+        return -1
+    lam0 = (a11 * r0 - a01 * r1) / det
+    lam1 = (a00 * r1 - a01 * r0) / det
+    saturated = 0
+    for i in range(n):
+        u = u_pref[i] + winv[i] * (g_row0[i] * lam0 + g_row1[i] * lam1)
+        if u < lower[i]:
+            u = lower[i]
+            saturated = 1
+        elif u > upper[i]:
+            u = upper[i]
+            saturated = 1
+        out[i] = u
+    return saturated
+
+
+allocate_pair_kernel = compiled(allocate_pair)
+
+
 class Allocator:
     """Allocation for two virtual controls on plain floats (the controllers' hot path).
 
@@ -174,33 +239,11 @@ class Allocator:
         list of float
             Clipped commands, length n. Sets :attr:`saturated_`.
         """
-        winv = self._winv
-        a00 = a01 = a11 = 0.0
-        r0 = v0
-        r1 = v1
-        for g0i, g1i, wi, ui in zip(g_row0, g_row1, winv, u_pref, strict=True):
-            a00 += wi * g0i * g0i
-            a01 += wi * g0i * g1i
-            a11 += wi * g1i * g1i
-            r0 -= g0i * ui
-            r1 -= g1i * ui
-        det = a00 * a11 - a01 * a01
-        if not det > 1e-300 * (a00 * a11 + 1e-300):
+        out = [0.0] * len(u_pref)
+        status = allocate_pair(
+            g_row0, g_row1, v0, v1, self._winv, u_pref, self._lo, self._hi, out
+        )
+        if status < 0:
             raise FtacError("allocation: effectiveness matrix g0 is rank deficient")
-        lam0 = (a11 * r0 - a01 * r1) / det
-        lam1 = (a00 * r1 - a01 * r0) / det
-        out = []
-        saturated = False
-        for g0i, g1i, wi, ui, lo, hi in zip(
-            g_row0, g_row1, winv, u_pref, self._lo, self._hi, strict=True
-        ):
-            u = ui + wi * (g0i * lam0 + g1i * lam1)
-            if u < lo:
-                u = lo
-                saturated = True
-            elif u > hi:
-                u = hi
-                saturated = True
-            out.append(u)
-        self.saturated_ = saturated
+        self.saturated_ = status == 1
         return out

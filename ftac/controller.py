@@ -6,6 +6,14 @@ and its own nominal design model; it never reads the plant's truth. The loop cal
 
 Controller-space actuator vectors have shape (4,) and are ordered as the reduced model's
 controls: ``[elevator_inner deg, elevator_outer deg, stabilizer deg, thrust N per engine]``.
+
+Optional fast path. A controller may also provide
+``step_into(t_s, measurement, command, diagnostics_out) -> numpy.ndarray``: the same as
+:meth:`Controller.step` followed by writing the values of :data:`DIAGNOSTIC_NAMES`, in that
+order, into ``diagnostics_out`` (a float array of shape (8,), e.g. a row of the loop's log), so
+that no dict is built per step. The array it returns may be reused by the next call (copy it to
+keep it). The loop uses ``step_into`` when present and ``step`` plus :meth:`Controller.diagnostics`
+otherwise; ``diagnostics()`` must keep working after either.
 """
 
 from __future__ import annotations

@@ -154,6 +154,11 @@ class NetworkBounds:
         """Rules in each network."""
         return self.rho1.n_rules_, self.rho2.n_rules_
 
+    def kernel_state(self) -> tuple[float, float, tuple[np.ndarray, ...]]:
+        """For the sliding-mode controller's compiled step (:mod:`ftac.smc`): no fixed bounds
+        (NaN), and the ``(rules, meta, config)`` arrays of both networks, valid until reset."""
+        return math.nan, math.nan, (*self.rho1.kernel_arrays(), *self.rho2.kernel_arrays())
+
 
 class FixedBounds:
     """Constant ``rho1_hat`` (scaled acceleration) and ``rho2_hat`` (in [0, 1))."""
@@ -180,6 +185,10 @@ class FixedBounds:
 
     def n_rules(self) -> tuple[int, int]:
         return 0, 0
+
+    def kernel_state(self) -> tuple[float, float, None]:
+        """For the sliding-mode controller's compiled step: the fixed bounds, no networks."""
+        return self.rho1_hat, self.rho2_hat, None
 
 
 # -- factories --------------------------------------------------------------------------------

@@ -11,7 +11,8 @@ With the inner loop holding ``q = q_d``, the attitude error obeys
 ``1 / k_theta`` and no overshoot. The derivative uses the measured pitch rate for ``theta_dot``
 (longitudinal motion: ``theta_dot = q``), so it needs no numerical differentiation.
 
-Shared by the sliding-mode, INDI and classical controllers.
+Shared by the sliding-mode, INDI and classical controllers. :func:`pitch_rate_command` is the
+law on plain floats (compiled into the sliding-mode controller's step where numba is available).
 """
 
 from __future__ import annotations
@@ -19,7 +20,26 @@ from __future__ import annotations
 from aircraft.errors import FtacError
 from ftac.controller import Command
 
-__all__ = ["PitchLoop"]
+__all__ = ["PitchLoop", "pitch_rate_command"]
+
+
+def pitch_rate_command(
+    theta_rad: float,
+    q_radps: float,
+    theta_cmd_rad: float,
+    theta_dot_cmd_radps: float,
+    theta_ddot_cmd_radps2: float,
+    k_theta_per_s: float,
+    q_limit_radps: float,
+) -> tuple[float, float]:
+    """Pitch-rate demand (rad/s) and its time derivative (rad/s^2); see :class:`PitchLoop`."""
+    q_cmd = theta_dot_cmd_radps + k_theta_per_s * (theta_cmd_rad - theta_rad)
+    q_cmd_dot = theta_ddot_cmd_radps2 + k_theta_per_s * (theta_dot_cmd_radps - q_radps)
+    if q_cmd > q_limit_radps:
+        return q_limit_radps, 0.0
+    if q_cmd < -q_limit_radps:
+        return -q_limit_radps, 0.0
+    return q_cmd, q_cmd_dot
 
 
 class PitchLoop:
@@ -63,15 +83,15 @@ class PitchLoop:
         q_cmd_dot_radps2 : float
             Its time derivative, rad/s^2.
         """
-        k = self.k_theta_per_s
-        q_cmd = command.theta_dot_radps + k * (command.theta_rad - theta_rad)
-        q_cmd_dot = command.theta_ddot_radps2 + k * (command.theta_dot_radps - q_radps)
-        limit = self.q_limit_radps
-        if q_cmd > limit:
-            return limit, 0.0
-        if q_cmd < -limit:
-            return -limit, 0.0
-        return q_cmd, q_cmd_dot
+        return pitch_rate_command(
+            theta_rad,
+            q_radps,
+            command.theta_rad,
+            command.theta_dot_radps,
+            command.theta_ddot_radps2,
+            self.k_theta_per_s,
+            self.q_limit_radps,
+        )
 
     def __repr__(self) -> str:
         return (

@@ -35,6 +35,14 @@ controller rate.
 
 Switching adaptation of centres or widths off, or self-construction off with a fixed initial
 rule grid, gives the paper's comparison estimators (``ftac.estimators``).
+
+**Storage.** A network keeps its rules in one preallocated array with a column per rule
+(``max_rules`` columns; rows :data:`RULE_ROWS`: centres, widths, weight, firing, stale count), of
+which the first ``N`` are in use, plus a small array of counters (:data:`META_FIELDS`) and one
+of configuration (:data:`CONFIG_FIELDS`). An estimate is :func:`scfnn_distances`, numpy's
+``exp`` in place, then :func:`scfnn_output`; :func:`scfnn_adapt` follows. These functions work
+on the arrays in place and are compiled by numba where available (:mod:`aircraft._jit`); the
+attributes ``centres_``, ``widths_``, ``weights_`` and ``phi_`` are views of the rules in use.
 """
 
 from __future__ import annotations
@@ -43,9 +51,209 @@ import math
 
 import numpy as np
 
+from aircraft._jit import compiled
 from aircraft.errors import FtacError
 
-__all__ = ["SCFNN", "fbf", "fbf_gradients", "grid_centres"]
+__all__ = [
+    "CONFIG_FIELDS",
+    "META_FIELDS",
+    "RULE_ROWS",
+    "SCFNN",
+    "fbf",
+    "fbf_gradients",
+    "grid_centres",
+    "scfnn_adapt",
+    "scfnn_adapt_kernel",
+    "scfnn_distances",
+    "scfnn_distances_kernel",
+    "scfnn_output",
+    "scfnn_output_kernel",
+]
+
+# Rows of the rule array for m inputs (one column per rule): centres [0, m), widths [m, 2m),
+# then weight, firing and stale count. Weights and firings are contiguous rows, so that W^T phi is
+# the same BLAS dot product whether numba compiles the code or not.
+RULE_ROWS: tuple[str, ...] = ("centre_0..m-1", "width_0..m-1", "weight", "phi", "stale_steps")
+# Entries of the meta array.
+META_FIELDS: tuple[str, ...] = ("n_rules", "rules_created", "rules_removed", "output")
+_N, _CREATED, _REMOVED, _OUTPUT = 0, 1, 2, 3
+# Entries of the configuration array; the four (m,) projection bounds follow them.
+CONFIG_FIELDS: tuple[str, ...] = (
+    "width_init",
+    "generation_distance",  # ln(1 / eps1)
+    "removal_distance",  # ln(1 / eps0)
+    "removal_window_steps",
+    "max_rules",
+    "self_construct",
+    "weight_rate",
+    "centre_rate",
+    "width_rate",
+    "weight_bound",
+    "output_max",
+)
+(_WIDTH_INIT, _GEN_DIST, _REM_DIST, _WINDOW, _MAX_RULES, _SELF_CONSTRUCT, _W_RATE, _C_RATE,
+ _S_RATE, _W_BOUND, _OUT_MAX) = range(len(CONFIG_FIELDS))  # fmt: skip
+_BOUNDS = len(CONFIG_FIELDS)  # then centre lower (m), centre upper (m), width lower, width upper
+
+
+def _construct(z: np.ndarray, rules: np.ndarray, meta: np.ndarray, cfg: np.ndarray, n: int) -> int:
+    """Rule removal then generation on rules ``[0, n)`` whose phi row holds ``D_l``.
+
+    Returns the new number of rules; the remaining rules are compacted in order.
+    """
+    m = z.shape[0]
+    d_row = 2 * m + 1
+    s_row = 2 * m + 2
+    if n > 0:
+        window = cfg[_WINDOW]
+        removal = cfg[_REM_DIST]
+        kept = 0
+        for rule in range(n):
+            # A rule firing below eps0 (D_l > ln(1/eps0)) ages; one that fires starts over.
+            stale = rules[s_row, rule] + 1.0 if rules[d_row, rule] > removal else 0.0
+            rules[s_row, rule] = stale
+            if stale < window:
+                if kept != rule:
+                    rules[:, kept] = rules[:, rule]
+                kept += 1
+        meta[_REMOVED] += n - kept
+        n = kept
+    nearest = math.inf
+    for rule in range(n):
+        nearest = min(nearest, rules[d_row, rule])
+    if (n == 0 or nearest > cfg[_GEN_DIST]) and n < cfg[_MAX_RULES]:
+        width = cfg[_WIDTH_INIT]
+        dist = 0.0
+        for i in range(m):
+            c = z[i]
+            if c < cfg[_BOUNDS + i]:
+                c = cfg[_BOUNDS + i]
+            elif c > cfg[_BOUNDS + m + i]:
+                c = cfg[_BOUNDS + m + i]
+            rules[i, n] = c
+            rules[m + i, n] = width
+            u = (z[i] - c) / width
+            dist += u * u
+        rules[2 * m, n] = 0.0
+        rules[d_row, n] = dist
+        rules[s_row, n] = 0.0
+        n += 1
+        meta[_CREATED] += 1.0
+    return n
+
+
+def scfnn_distances(z: np.ndarray, rules: np.ndarray, meta: np.ndarray, cfg: np.ndarray) -> int:
+    """First half of an estimate: self-construct on input ``z`` and leave ``-D_l`` in the phi
+    row (0 past the rules in use), ready for ``np.exp`` in place.
+
+    Parameters
+    ----------
+    z : numpy.ndarray, shape (m,)
+        Network input.
+    rules : numpy.ndarray, shape (2m + 3, max_rules)
+        Rule columns (rows :data:`RULE_ROWS`), updated in place.
+    meta : numpy.ndarray, shape (4,)
+        :data:`META_FIELDS`; rule count and counters are updated.
+    cfg : numpy.ndarray, shape (11 + 4m,)
+        :data:`CONFIG_FIELDS`, then the centre and width bounds.
+
+    Returns
+    -------
+    int
+        Number of rules after self-construction.
+
+    Notes
+    -----
+    The exponential is left to numpy on purpose: its vectorised ``exp`` can differ from the C
+    library's in the last bit, and the closed loop under the paper's switching law amplifies a
+    last-bit difference, so every run computes ``phi`` with the same function.
+    """
+    m = z.shape[0]
+    d_row = 2 * m + 1
+    n = int(meta[_N])
+    for rule in range(n):
+        dist = 0.0
+        for i in range(m):
+            u = (z[i] - rules[i, rule]) / rules[m + i, rule]
+            dist += u * u
+        rules[d_row, rule] = dist
+    if cfg[_SELF_CONSTRUCT] != 0.0:
+        n = _construct(z, rules, meta, cfg, n)
+        meta[_N] = n
+    for rule in range(n):
+        rules[d_row, rule] = -rules[d_row, rule]
+    for rule in range(n, rules.shape[1]):
+        rules[d_row, rule] = 0.0
+    return n
+
+
+def scfnn_output(rules: np.ndarray, meta: np.ndarray, cfg: np.ndarray) -> float:
+    """Second half of an estimate: ``W^T phi`` clipped to ``[0, output_max]`` (Eq. 27), stored
+    in ``meta``; the phi row must hold the firing strengths."""
+    m2 = rules.shape[0] - 3
+    n = int(meta[_N])
+    out = float(np.dot(rules[m2, :n], rules[m2 + 1, :n]))
+    if out < 0.0:
+        out = 0.0
+    elif out > cfg[_OUT_MAX]:
+        out = cfg[_OUT_MAX]
+    meta[_OUTPUT] = out
+    return out
+
+
+def scfnn_adapt(
+    drive: float,
+    dt_s: float,
+    z: np.ndarray,
+    rules: np.ndarray,
+    meta: np.ndarray,
+    cfg: np.ndarray,
+) -> None:
+    """One Euler step of the adaptive laws at input ``z`` (that of the last estimate), then
+    projection; arrays as in :func:`scfnn_distances`, updated in place."""
+    m = z.shape[0]
+    w_row = 2 * m
+    d_row = 2 * m + 1
+    n = int(meta[_N])
+    k = dt_s * drive
+    c_rate = cfg[_C_RATE]
+    s_rate = cfg[_S_RATE]
+    if c_rate > 0.0 or s_rate > 0.0:
+        for rule in range(n):
+            a = (2.0 * k) * (rules[d_row, rule] * rules[w_row, rule])
+            for i in range(m):
+                d = z[i] - rules[i, rule]
+                s = rules[m + i, rule]
+                g = a * d / (s * s)  # dphi/dc * W * k
+                if c_rate > 0.0:
+                    c = rules[i, rule] + c_rate * g
+                    if c < cfg[_BOUNDS + i]:
+                        c = cfg[_BOUNDS + i]
+                    elif c > cfg[_BOUNDS + m + i]:
+                        c = cfg[_BOUNDS + m + i]
+                    rules[i, rule] = c
+                if s_rate > 0.0:
+                    s = s + s_rate * g * d / s  # dphi/dsigma = dphi/dc * d / sigma
+                    if s < cfg[_BOUNDS + 2 * m + i]:
+                        s = cfg[_BOUNDS + 2 * m + i]
+                    elif s > cfg[_BOUNDS + 3 * m + i]:
+                        s = cfg[_BOUNDS + 3 * m + i]
+                    rules[m + i, rule] = s
+    step = k * cfg[_W_RATE]
+    bound = cfg[_W_BOUND]
+    for rule in range(n):
+        w = rules[w_row, rule] + step * rules[d_row, rule]
+        if w < -bound:
+            w = -bound
+        elif w > bound:
+            w = bound
+        rules[w_row, rule] = w
+
+
+_construct_kernel = compiled(_construct)
+scfnn_distances_kernel = compiled(scfnn_distances, _construct=_construct_kernel)
+scfnn_output_kernel = compiled(scfnn_output)
+scfnn_adapt_kernel = compiled(scfnn_adapt)
 
 
 def fbf(z: np.ndarray, centres: np.ndarray, widths: np.ndarray) -> np.ndarray:
@@ -220,10 +428,10 @@ class SCFNN:
     def reset(self) -> None:
         """Forget everything learned: back to the initial rule base (empty by default)."""
         m = self.n_inputs
-        if self.initial_centres is None:
-            centres = np.zeros((0, m))
-            widths = np.zeros((0, m))
-        else:
+        capacity = self.max_rules
+        self.rules_buffer_ = np.zeros((2 * m + 3, capacity))
+        self.meta_ = np.zeros(len(META_FIELDS))
+        if self.initial_centres is not None:
             centres = np.clip(self.initial_centres, self.centre_bounds[0], self.centre_bounds[1])
             w0 = self.width_init if self.initial_widths is None else self.initial_widths
             widths = np.clip(
@@ -231,23 +439,78 @@ class SCFNN:
                 self.width_bounds[0],
                 self.width_bounds[1],
             )
-        self.centres_ = np.array(centres, dtype=float)
-        self.widths_ = np.array(widths, dtype=float)
-        self.weights_ = np.zeros(len(centres))
-        self.stale_steps_ = np.zeros(len(centres), dtype=np.int64)
-        self.phi_ = np.zeros(len(centres))
-        self.output_ = 0.0
-        self.rules_created_ = 0
-        self.rules_removed_ = 0
+            n0 = len(centres)
+            self.rules_buffer_[:m, :n0] = centres.T
+            self.rules_buffer_[m : 2 * m, :n0] = widths.T
+            self.meta_[_N] = n0
+        cfg = np.empty(len(CONFIG_FIELDS) + 4 * m)
+        cfg[_WIDTH_INIT] = self.width_init
+        cfg[_GEN_DIST] = math.log(1.0 / self.generation_firing)
+        cfg[_REM_DIST] = -math.log(self.removal_firing)
+        cfg[_WINDOW] = self.removal_window_steps
+        cfg[_MAX_RULES] = self.max_rules
+        cfg[_SELF_CONSTRUCT] = 1.0 if self.self_construct else 0.0
+        cfg[_W_RATE] = self.weight_rate
+        cfg[_C_RATE] = self.centre_rate
+        cfg[_S_RATE] = self.width_rate
+        cfg[_W_BOUND] = self.weight_bound
+        cfg[_OUT_MAX] = self.output_max
+        cfg[_BOUNDS : _BOUNDS + 2 * m] = self.centre_bounds.ravel()
+        cfg[_BOUNDS + 2 * m :] = self.width_bounds.ravel()
+        self.config_ = cfg
         self._z = np.zeros(m)  # last input, for the adaptation step
-        self._generation_distance = math.log(1.0 / self.generation_firing)
-        self._lo_c, self._hi_c = self.centre_bounds
-        self._lo_s, self._hi_s = self.width_bounds
+        self._phi_row = self.rules_buffer_[2 * m + 1]
+
+    def kernel_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(rules, meta, config)``: the arrays the network kernels work on, for callers that
+        run the network inside their own compiled step."""
+        return self.rules_buffer_, self.meta_, self.config_
 
     @property
     def n_rules_(self) -> int:
         """Current number of rules."""
-        return len(self.weights_)
+        return int(self.meta_[_N])
+
+    @property
+    def centres_(self) -> np.ndarray:
+        """Centres of the rules in use, shape (N, m) (a view)."""
+        return self.rules_buffer_[: self.n_inputs, : self.n_rules_].T
+
+    @property
+    def widths_(self) -> np.ndarray:
+        """Widths of the rules in use, shape (N, m) (a view)."""
+        m = self.n_inputs
+        return self.rules_buffer_[m : 2 * m, : self.n_rules_].T
+
+    @property
+    def weights_(self) -> np.ndarray:
+        """Weights of the rules in use, shape (N,) (a view)."""
+        return self.rules_buffer_[2 * self.n_inputs, : self.n_rules_]
+
+    @property
+    def phi_(self) -> np.ndarray:
+        """Firing strengths at the last input, shape (N,) (a view)."""
+        return self.rules_buffer_[2 * self.n_inputs + 1, : self.n_rules_]
+
+    @property
+    def stale_steps_(self) -> np.ndarray:
+        """Consecutive low-firing samples of each rule, shape (N,)."""
+        return self.rules_buffer_[2 * self.n_inputs + 2, : self.n_rules_].astype(np.int64)
+
+    @property
+    def output_(self) -> float:
+        """Last estimate."""
+        return float(self.meta_[_OUTPUT])
+
+    @property
+    def rules_created_(self) -> int:
+        """Rules created since :meth:`reset`."""
+        return int(self.meta_[_CREATED])
+
+    @property
+    def rules_removed_(self) -> int:
+        """Rules removed since :meth:`reset`."""
+        return int(self.meta_[_REMOVED])
 
     # -- one sample -------------------------------------------------------------------------
     def estimate(self, z: np.ndarray) -> float:
@@ -255,46 +518,10 @@ class SCFNN:
 
         Caches the firing strengths for the following :meth:`adapt`.
         """
-        z = self._z = np.asarray(z, dtype=float)
-        u = (z - self.centres_) / self.widths_
-        dist = (u * u).sum(axis=1)
-        if self.self_construct:
-            dist = self._construct(z, dist)
-        phi = self.phi_ = np.exp(-dist)
-        out = float(self.weights_ @ phi)
-        out = 0.0 if out < 0.0 else (self.output_max if out > self.output_max else out)
-        self.output_ = out
-        return out
-
-    def _construct(self, z: np.ndarray, dist: np.ndarray) -> np.ndarray:
-        """Rule removal then generation; returns ``D_l`` for the rules that remain."""
-        n = len(dist)
-        if n:
-            low = dist > -math.log(self.removal_firing)  # firing below eps0
-            stale = self.stale_steps_
-            stale += 1
-            stale[~low] = 0
-            drop = stale >= self.removal_window_steps
-            if drop.any():
-                keep = ~drop
-                self.centres_ = self.centres_[keep]
-                self.widths_ = self.widths_[keep]
-                self.weights_ = self.weights_[keep]
-                self.stale_steps_ = stale[keep]
-                dist = dist[keep]
-                self.rules_removed_ += int(drop.sum())
-                n = len(dist)
-        if (n == 0 or dist.min() > self._generation_distance) and n < self.max_rules:
-            c_new = np.clip(z, self._lo_c, self._hi_c)
-            w_new = np.full(self.n_inputs, self.width_init)
-            self.centres_ = np.vstack([self.centres_, c_new])
-            self.widths_ = np.vstack([self.widths_, w_new])
-            self.weights_ = np.append(self.weights_, 0.0)
-            self.stale_steps_ = np.append(self.stale_steps_, 0)
-            u = (z - c_new) / w_new
-            dist = np.append(dist, float(u @ u))
-            self.rules_created_ += 1
-        return dist
+        self._z[:] = z
+        scfnn_distances_kernel(self._z, self.rules_buffer_, self.meta_, self.config_)
+        np.exp(self._phi_row, out=self._phi_row)
+        return scfnn_output_kernel(self.rules_buffer_, self.meta_, self.config_)
 
     def adapt(self, drive: float, dt_s: float) -> None:
         """One Euler step of the adaptive laws at the last input, then projection.
@@ -306,26 +533,10 @@ class SCFNN:
         dt_s : float
             Step, s.
         """
-        if not len(self.weights_):
-            return
-        phi = self.phi_
-        w = self.weights_
-        k = dt_s * drive
-        if self.centre_rate > 0.0 or self.width_rate > 0.0:
-            d = self._z - self.centres_
-            s = self.widths_
-            g = (2.0 * k) * (phi * w)[:, None] * d / (s * s)  # dphi/dc * W * k
-            if self.centre_rate > 0.0:
-                c = self.centres_ + self.centre_rate * g
-                np.clip(c, self._lo_c, self._hi_c, out=c)
-                self.centres_ = c
-            if self.width_rate > 0.0:
-                s = s + self.width_rate * g * d / s  # dphi/dsigma = dphi/dc * d / sigma
-                np.clip(s, self._lo_s, self._hi_s, out=s)
-                self.widths_ = s
-        w = w + (k * self.weight_rate) * phi
-        np.clip(w, -self.weight_bound, self.weight_bound, out=w)
-        self.weights_ = w
+        if self.n_rules_:
+            scfnn_adapt_kernel(
+                float(drive), float(dt_s), self._z, self.rules_buffer_, self.meta_, self.config_
+            )
 
     # -- for plots --------------------------------------------------------------------------
     def projection_bounds(self) -> dict[str, np.ndarray | float]:

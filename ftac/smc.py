@@ -35,6 +35,17 @@ adaptive gains climb to their bounds.
 **Bound estimators** (``ftac.estimators``) supply ``rho1_hat`` and ``rho2_hat`` from the scaled
 tracking error ``e_s`` (the SCFNN inputs ``z = y = e_s``) and adapt while ``||S||`` exceeds the
 dead zone.
+
+**Compiled step.** With an estimator that offers ``kernel_state()`` (the fuzzy networks and the
+fixed bounds of ``ftac.estimators``) a step is :func:`smc_begin` (pitch loop, errors, manifold,
+nominal model, first half of both network estimates), numpy's ``exp`` on the networks' firing
+rows, then :func:`smc_finish` (bounds, switching law, allocation, adaptation, integral), on
+preallocated arrays and compiled by numba where available (:mod:`aircraft._jit`). Any other
+estimator runs through the plain-Python :meth:`SlidingModeController.step`, with the same
+arithmetic. Norms use :func:`hypot2`, the algorithm of CPython's ``math.hypot``, so the compiled
+step agrees with the plain one, which uses ``math.hypot``, to the last bit (the C library's
+``hypot`` does not, and the switching law amplifies last-bit differences). Without numba the
+plain step runs.
 """
 
 from __future__ import annotations
@@ -44,17 +55,291 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from aircraft._jit import COMPILED, compiled
 from aircraft.b747_params import B747Params
 from aircraft.errors import FtacError
-from aircraft.reduced_model import control_affine_scalar, pack_params
+from aircraft.reduced_model import (
+    control_affine_kernel,
+    control_affine_scalar,
+    pack_params,
+    pack_params_array,
+)
 from aircraft.trim_point import TrimPoint
-from ftac.allocation import Allocator, controller_limits, weights_from_limits
+from ftac.allocation import (
+    Allocator,
+    allocate_pair,
+    allocate_pair_kernel,
+    controller_limits,
+    weights_from_limits,
+)
 from ftac.controller import DIAGNOSTIC_NAMES, Command, Measurement
-from ftac.pitch_loop import PitchLoop
+from ftac.pitch_loop import PitchLoop, pitch_rate_command
+from ftac.scfnn import (
+    scfnn_adapt,
+    scfnn_adapt_kernel,
+    scfnn_distances,
+    scfnn_distances_kernel,
+    scfnn_output,
+    scfnn_output_kernel,
+)
 
-__all__ = ["BoundEstimator", "SlidingModeController"]
+__all__ = [
+    "CONFIG_FIELDS",
+    "STATE_FIELDS",
+    "BoundEstimator",
+    "SlidingModeController",
+    "hypot2",
+    "smc_begin",
+    "smc_finish",
+]
 
 _RAD2DEG = 180.0 / math.pi
+
+
+def _split(x: float) -> tuple[float, float]:
+    """Veltkamp split of ``x`` into two halves whose product terms are exact."""
+    t = x * 134217729.0  # 2**27 + 1
+    hi = t - (t - x)
+    return hi, x - hi
+
+
+def _exact_square(x: float) -> tuple[float, float]:
+    """``x * x`` as ``hi + lo`` without rounding error (Dekker)."""
+    xh, xl = _split(x)
+    p = xh * xh
+    q = xh * xl + xl * xh
+    z = p + q
+    return z, p - z + q + xl * xl
+
+
+def hypot2(x: float, y: float) -> float:
+    """``sqrt(x^2 + y^2)`` exactly as CPython's ``math.hypot`` computes it (3.10 and later).
+
+    Scaled by a power of two, squared without error, summed with compensation, then one
+    correction step of the square root (the algorithm of CPython's ``vector_norm``). Inputs below
+    the smallest normal number, where CPython rescales once more, fall back to ``math.hypot``.
+    """
+    a = abs(x)
+    b = abs(y)
+    if math.isinf(a) or math.isinf(b):
+        return math.inf
+    if math.isnan(a) or math.isnan(b):
+        return math.nan
+    big = a if a > b else b
+    if big == 0.0:
+        return 0.0
+    exponent = math.frexp(big)[1]
+    if exponent < -1021:
+        return math.hypot(a, b)
+    scale = math.ldexp(1.0, -exponent)
+    csum = 1.0
+    frac1 = 0.0
+    frac2 = 0.0
+    for v in (a, b):
+        hi, lo = _exact_square(v * scale)
+        total = csum + hi
+        frac2 += (csum - total) + hi
+        csum = total
+        frac1 += lo
+    h = math.sqrt(csum - 1.0 + (frac1 + frac2))
+    hi, lo = _exact_square(h)
+    total = csum - hi
+    frac2 += (csum - total) - hi
+    csum = total
+    frac1 -= lo
+    h += (csum - 1.0 + (frac1 + frac2)) / (2.0 * h)
+    return h / scale
+
+
+# Entries of the compiled step's configuration array.
+CONFIG_FIELDS: tuple[str, ...] = (
+    "mu", "eta", "r", "boundary_layer", "dead_zone", "k_theta_per_s", "q_limit_radps",
+    "scale_q", "scale_v", "anti_windup", "sample_layer", "dt_s", "networks",
+    "rho1_fixed", "rho2_fixed",
+)  # fmt: skip
+(_MU, _ETA, _R, _BL, _DZ, _KTH, _QLIM, _DQ, _DV, _AW, _SL, _DT, _NETS, _RHO1F,
+ _RHO2F) = range(len(CONFIG_FIELDS))  # fmt: skip
+# Entries of the compiled step's state array; the last 12 are u_last (4) and the scaled g0 rows.
+STATE_FIELDS: tuple[str, ...] = (
+    "integral_0", "integral_1", "started", "pe_0", "pe_1", "s_0", "s_1", "f_0", "f_1",
+    "f_norm", "s_norm", "rho1_hat", "rho2_hat", "q_cmd_radps", "saturated",
+)  # fmt: skip
+(_I0, _I1, _STARTED, _PE0, _PE1, _S0, _S1, _F0, _F1, _FNORM, _SNORM, _RHO1, _RHO2, _QCMD,
+ _SAT) = range(len(STATE_FIELDS))  # fmt: skip
+_ULAST = len(STATE_FIELDS)
+_G0 = _ULAST + 4
+_G1 = _G0 + 4
+_STATE_SIZE = _G1 + 4
+# Rows of the allocation table: inverse weights, lower and upper limits, trim (preferred point).
+_WINV, _LO, _HI, _UTRIM = 0, 1, 2, 3
+
+
+def smc_begin(
+    theta_rad: float,
+    q_radps: float,
+    airspeed_mps: float,
+    alpha_rad: float,
+    altitude_m: float,
+    theta_cmd_rad: float,
+    theta_dot_cmd_radps: float,
+    theta_ddot_cmd_radps2: float,
+    airspeed_cmd_mps: float,
+    airspeed_dot_cmd_mps2: float,
+    cfg: np.ndarray,
+    state: np.ndarray,
+    params: np.ndarray,
+    z: np.ndarray,
+    rules1: np.ndarray,
+    meta1: np.ndarray,
+    net_cfg1: np.ndarray,
+    rules2: np.ndarray,
+    meta2: np.ndarray,
+    net_cfg2: np.ndarray,
+) -> None:
+    """First half of a compiled step: everything up to the networks' exponentials.
+
+    Measurement (rad, rad/s, m/s, rad, m) and command (rad, rad/s, rad/s^2, m/s, m/s^2) as
+    floats; ``cfg`` (:data:`CONFIG_FIELDS`), ``state`` (:data:`STATE_FIELDS`, updated),
+    ``params`` (packed nominal model), ``z`` (scaled error, shape (2,), written) and each
+    network's ``(rules, meta, config)`` arrays (see :mod:`ftac.scfnn`; ignored without networks).
+    """
+    q_d, q_d_dot = pitch_rate_command(
+        theta_rad, q_radps, theta_cmd_rad, theta_dot_cmd_radps, theta_ddot_cmd_radps2,
+        cfg[_KTH], cfg[_QLIM],
+    )  # fmt: skip
+    state[_QCMD] = q_d
+    mu = cfg[_MU]
+    dq = cfg[_DQ]
+    dv = cfg[_DV]
+    e0 = dq * (q_radps - q_d)
+    e1 = dv * (airspeed_mps - airspeed_cmd_mps)
+    ne = hypot2(e0, e1)
+    if ne > 1e-12:
+        p = ne ** (cfg[_R] - 1.0)
+        pe0 = p * e0
+        pe1 = p * e1
+    else:
+        pe0 = 0.0
+        pe1 = 0.0
+    if state[_STARTED] == 0.0:
+        state[_I0] = -e0 / mu
+        state[_I1] = -e1 / mu
+        state[_STARTED] = 1.0
+    state[_S0] = e0 + mu * state[_I0]
+    state[_S1] = e1 + mu * state[_I1]
+    state[_PE0] = pe0
+    state[_PE1] = pe1
+    g = control_affine_scalar(airspeed_mps, alpha_rad, q_radps, theta_rad, altitude_m, params)
+    state[_F0] = dq * g[0] - dq * q_d_dot + mu * pe0
+    state[_F1] = dv * g[1] - dv * airspeed_dot_cmd_mps2 + mu * pe1
+    for i in range(4):
+        state[_G0 + i] = dq * g[2 + i]
+        state[_G1 + i] = dv * g[6 + i]
+    z[0] = e0
+    z[1] = e1
+    if cfg[_NETS] != 0.0:
+        scfnn_distances(z, rules1, meta1, net_cfg1)
+        scfnn_distances(z, rules2, meta2, net_cfg2)
+
+
+def smc_finish(
+    cfg: np.ndarray,
+    state: np.ndarray,
+    alloc: np.ndarray,
+    z: np.ndarray,
+    rules1: np.ndarray,
+    meta1: np.ndarray,
+    net_cfg1: np.ndarray,
+    rules2: np.ndarray,
+    meta2: np.ndarray,
+    net_cfg2: np.ndarray,
+    u_out: np.ndarray,
+    diag_out: np.ndarray,
+) -> None:
+    """Second half of a compiled step, after the networks' firing strengths are in place.
+
+    ``alloc`` has shape (4, 4): inverse allocation weights, lower and upper limits, trim.
+    Writes the commands into ``u_out`` (shape (4,), deg and N per engine) and the values of
+    :data:`ftac.controller.DIAGNOSTIC_NAMES` into ``diag_out`` (shape (8,)).
+    """
+    nets = cfg[_NETS] != 0.0
+    if nets:
+        rho1 = scfnn_output(rules1, meta1, net_cfg1)
+        rho2 = scfnn_output(rules2, meta2, net_cfg2)
+    else:
+        rho1 = cfg[_RHO1F]
+        rho2 = cfg[_RHO2F]
+    eta = cfg[_ETA]
+    dt = cfg[_DT]
+    f0 = state[_F0]
+    f1 = state[_F1]
+    s0 = state[_S0]
+    s1 = state[_S1]
+    f_norm = hypot2(f0, f1)
+    gain = rho1 + rho2 * f_norm + eta
+    s_norm = hypot2(s0, s1)
+    den = s_norm + cfg[_BL]
+    if cfg[_SL] != 0.0:
+        den += gain * dt
+    if den > 0.0:
+        k = gain / den
+        v0 = -(f0 + k * s0)
+        v1 = -(f1 + k * s1)
+    else:
+        v0 = -f0
+        v1 = -f1
+    status = allocate_pair(
+        state[_G0:_G1], state[_G1:_STATE_SIZE], v0, v1,
+        alloc[_WINV], alloc[_UTRIM], alloc[_LO], alloc[_HI], u_out,
+    )  # fmt: skip
+    ok = status >= 0
+    if ok:
+        state[_SAT] = float(status)
+        for i in range(4):
+            if not math.isfinite(u_out[i]):
+                ok = False
+    # Outside the nominal model's domain (e.g. non-positive airspeed during a departure): hold
+    # the last command rather than pass NaN to the actuators.
+    for i in range(4):
+        if ok:
+            state[_ULAST + i] = u_out[i]
+        else:
+            u_out[i] = state[_ULAST + i]
+    if nets and s_norm > cfg[_DZ]:
+        scfnn_adapt(1.0, dt, z, rules1, meta1, net_cfg1)
+        scfnn_adapt(rho1 + (1.0 + rho2) * f_norm + eta, dt, z, rules2, meta2, net_cfg2)
+    if not (cfg[_AW] != 0.0 and state[_SAT] != 0.0):
+        state[_I0] += dt * state[_PE0]
+        state[_I1] += dt * state[_PE1]
+    state[_RHO1] = rho1
+    state[_RHO2] = rho2
+    state[_SNORM] = s_norm
+    state[_FNORM] = f_norm
+    diag_out[0] = rho1
+    diag_out[1] = rho2
+    diag_out[2] = meta1[0] if nets else 0.0
+    diag_out[3] = meta2[0] if nets else 0.0
+    diag_out[4] = s0
+    diag_out[5] = s1
+    diag_out[6] = s_norm
+    diag_out[7] = state[_QCMD]
+
+
+_hypot2_kernel = compiled(hypot2, _exact_square=compiled(_exact_square, _split=compiled(_split)))
+smc_begin_kernel = compiled(
+    smc_begin,
+    hypot2=_hypot2_kernel,
+    pitch_rate_command=compiled(pitch_rate_command),
+    control_affine_scalar=control_affine_kernel,
+    scfnn_distances=scfnn_distances_kernel,
+)
+smc_finish_kernel = compiled(
+    smc_finish,
+    hypot2=_hypot2_kernel,
+    scfnn_output=scfnn_output_kernel,
+    scfnn_adapt=scfnn_adapt_kernel,
+    allocate_pair=allocate_pair_kernel,
+)
 
 
 class BoundEstimator(Protocol):
@@ -194,10 +479,84 @@ class SlidingModeController:
         self.s_norm_ = 0.0
         self.q_cmd_radps_ = 0.0
         self.f_norm_ = 0.0
+        self._build_kernel_state(lower, upper)
+
+    def _build_kernel_state(self, lower: np.ndarray, upper: np.ndarray) -> None:
+        """Arrays of the compiled step; ``kernel_`` False (plain-Python step) without numba or
+        for an estimator that does not offer ``kernel_state()``."""
+        offer = getattr(self.estimator, "kernel_state", None)
+        self.kernel_ = COMPILED and offer is not None
+        if not self.kernel_:
+            return
+        rho1_fixed, rho2_fixed, nets = offer()
+        cfg = np.zeros(len(CONFIG_FIELDS))
+        cfg[_MU] = self.mu
+        cfg[_ETA] = self.eta
+        cfg[_R] = self.r
+        cfg[_BL] = self.boundary_layer
+        cfg[_DZ] = self.dead_zone
+        cfg[_KTH] = self.pitch_loop_.k_theta_per_s
+        cfg[_QLIM] = self.pitch_loop_.q_limit_radps
+        cfg[_DQ] = self.scale_q_
+        cfg[_DV] = self.scale_v_
+        cfg[_AW] = float(self.anti_windup)
+        cfg[_SL] = float(self.sample_layer)
+        cfg[_DT] = self.dt_s
+        cfg[_NETS] = 0.0 if nets is None else 1.0
+        cfg[_RHO1F] = rho1_fixed
+        cfg[_RHO2F] = rho2_fixed
+        self.kernel_config_ = cfg
+        state = np.zeros(_STATE_SIZE)
+        state[_ULAST : _ULAST + 4] = self.u_trim_
+        self.kernel_state_ = state
+        winv = (1.0 / self.allocator_.weights).tolist()
+        self.kernel_alloc_ = np.array([winv, lower.tolist(), upper.tolist(), self.u_trim_])
+        self.kernel_params_ = pack_params_array(self.params)
+        if nets is None:
+            # Placeholders of the networks' array types, so that one compiled version serves all.
+            nets = (np.zeros((7, 0)), np.zeros(4), np.zeros(1)) * 2
+        self.kernel_nets_ = nets
+        # The rows of numpy's exp (rules row 2m + 1 of each network; see ftac.scfnn).
+        self.kernel_firing_ = (nets[0][5], nets[3][5]) if cfg[_NETS] else ()
+        self.kernel_z_ = np.zeros(2)
+        self.kernel_u_ = np.zeros(4)
+        self.kernel_diag_ = np.zeros(len(DIAGNOSTIC_NAMES))
+        # Argument tuples of the two kernels, built once (fewer lookups per step).
+        self._begin_args = (cfg, state, self.kernel_params_, self.kernel_z_, *nets)
+        self._finish_args = (cfg, state, self.kernel_alloc_, self.kernel_z_, *nets, self.kernel_u_)
+
+    def step_into(
+        self, t_s: float, measurement: Measurement, command: Command, diagnostics_out: np.ndarray
+    ) -> np.ndarray:
+        """:meth:`step`, writing the diagnostics into ``diagnostics_out`` (shape (8,), in
+        :data:`ftac.controller.DIAGNOSTIC_NAMES` order) on the way.
+
+        Returns
+        -------
+        numpy.ndarray, shape (4,)
+            The commands, in an array reused by the next call (copy it to keep it).
+        """
+        if not self.kernel_:
+            u = self.step(t_s, measurement, command)
+            diagnostics_out[:] = [self.diagnostics()[d] for d in DIAGNOSTIC_NAMES]
+            return u
+        m = measurement
+        c = command
+        smc_begin_kernel(
+            m.theta_rad, m.q_radps, m.airspeed_mps, m.alpha_rad, m.altitude_m,
+            c.theta_rad, c.theta_dot_radps, c.theta_ddot_radps2, c.airspeed_mps,
+            c.airspeed_dot_mps2, *self._begin_args,
+        )  # fmt: skip
+        for row in self.kernel_firing_:
+            np.exp(row, out=row)
+        smc_finish_kernel(*self._finish_args, diagnostics_out)
+        return self.kernel_u_
 
     def step(self, t_s: float, measurement: Measurement, command: Command) -> np.ndarray:
         """Actuator commands, shape (4,): ``[elevator_inner deg, elevator_outer deg,
         stabilizer deg, thrust N per engine]``."""
+        if self.kernel_:
+            return self.step_into(t_s, measurement, command, self.kernel_diag_).copy()
         m = measurement
         mu = self.mu
         dq = self.scale_q_
@@ -272,6 +631,11 @@ class SlidingModeController:
 
     def diagnostics(self) -> dict[str, float]:
         """Values of :data:`ftac.controller.DIAGNOSTIC_NAMES` after the last step."""
+        if self.kernel_:
+            st = self.kernel_state_
+            n1, n2 = self.estimator.n_rules()
+            values = (st[_RHO1], st[_RHO2], n1, n2, st[_S0], st[_S1], st[_SNORM], st[_QCMD])
+            return {name: float(v) for name, v in zip(DIAGNOSTIC_NAMES, values, strict=True)}
         n1, n2 = self.estimator.n_rules()
         values = (
             self.rho1_hat_,

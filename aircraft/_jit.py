@@ -1,0 +1,132 @@
+"""Optional compilation of the numerical kernels with numba.
+
+The hot numerical code of the project (the reduced model, the plant's integrator and actuators,
+the SCFNN networks, the allocation and the sliding-mode law) is written once, as plain Python on
+floats and preallocated arrays. :func:`compiled` turns such a function into a numba
+``njit`` twin when numba is installed, and returns the function itself otherwise, so the
+pure-Python and the compiled runs execute the same source. Setting the environment variable
+``FTAC_NUMBA=0`` before the first import selects the pure-Python path with numba installed.
+
+Compiled kernels are cached on disk (numba ``cache=True``). Numba invalidates a cached function
+when its own file changes but not when a kernel it calls changes in another file, so the cache
+lives in a directory named after a hash of every kernel source file (:data:`KERNEL_SOURCES`):
+editing any of them starts a fresh cache. The directory is ``$FTAC_NUMBA_CACHE_DIR`` or, by
+default, ``<user cache dir>/ftac/numba``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import types
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, TypeVar
+
+__all__ = ["COMPILED", "KERNEL_SOURCES", "cache_directory", "compiled"]
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+_ROOT = Path(__file__).resolve().parents[1]
+# Every file that defines a kernel or a function a kernel calls (paths from the project root).
+KERNEL_SOURCES: tuple[str, ...] = (
+    "aircraft/_jit.py",
+    "aircraft/atmosphere.py",
+    "aircraft/reduced_model.py",
+    "cosim/actuators.py",
+    "cosim/reduced_plant.py",
+    "ftac/allocation.py",
+    "ftac/pitch_loop.py",
+    "ftac/scfnn.py",
+    "ftac/smc.py",
+)
+
+
+def _numba():
+    if os.environ.get("FTAC_NUMBA", "1").strip() in ("0", "false", "no", "off"):
+        return None
+    try:
+        import numba
+    except ImportError:
+        return None
+    return numba
+
+
+_NUMBA = _numba()
+COMPILED: bool = _NUMBA is not None
+"""True when :func:`compiled` returns numba functions (numba importable, not disabled)."""
+
+
+def cache_directory() -> Path:
+    """Where compiled kernels are cached: one subdirectory per version of the kernel sources."""
+    digest = hashlib.sha256()
+    for rel in KERNEL_SOURCES:
+        path = _ROOT / rel
+        digest.update(rel.encode())
+        digest.update(path.read_bytes() if path.is_file() else b"")
+    if _NUMBA is not None:
+        digest.update(_NUMBA.__version__.encode())
+    base = os.environ.get("FTAC_NUMBA_CACHE_DIR")
+    if base:
+        root = Path(base)
+    else:
+        xdg = os.environ.get("XDG_CACHE_HOME")
+        root = (Path(xdg) if xdg else Path.home() / ".cache") / "ftac" / "numba"
+    return root / digest.hexdigest()[:16]
+
+
+_CACHE_DIR: str | None = None
+
+
+def _cache_dir_str() -> str | None:
+    """The cache directory, created on first use; None when it cannot be written."""
+    global _CACHE_DIR  # computed once per process: hashing the sources on every kernel is waste
+    if _CACHE_DIR is None:
+        path = cache_directory()
+        try:
+            path.mkdir(parents=True, exist_ok=True)
+            _CACHE_DIR = str(path)
+        except OSError:
+            _CACHE_DIR = ""
+    return _CACHE_DIR or None
+
+
+def compiled(func: F, **globals_override: Any) -> F:
+    """The compiled twin of ``func``, or ``func`` itself without numba.
+
+    Parameters
+    ----------
+    func : callable
+        A function on floats, tuples and numpy arrays that numba can compile (no Python objects).
+    **globals_override
+        Names in ``func``'s globals to replace for the compiled twin, typically the compiled
+        twins of the functions it calls (numba cannot call plain Python functions). Ignored
+        without numba, where ``func`` keeps calling the plain versions, which compute the same.
+
+    Returns
+    -------
+    callable
+        Same signature and results as ``func``.
+    """
+    if _NUMBA is None:
+        return func
+    target = func
+    if globals_override:
+        scope = dict(func.__globals__)
+        scope.update(globals_override)
+        target = types.FunctionType(
+            func.__code__, scope, func.__name__, func.__defaults__, func.__closure__
+        )
+        target.__qualname__ = func.__qualname__
+        target.__module__ = func.__module__
+    cache_dir = _cache_dir_str()
+    if cache_dir is None:
+        return _NUMBA.njit(target, cache=False)
+    config = _NUMBA.config
+    saved = config.CACHE_DIR
+    # The cache locator reads CACHE_DIR when the dispatcher is created; restore it at once.
+    config.CACHE_DIR = cache_dir
+    try:
+        return _NUMBA.njit(target, cache=True)
+    finally:
+        config.CACHE_DIR = saved
