@@ -70,6 +70,7 @@ from cosim.scenario_file import (
     parse_scenario,
     read_scenario_dict,
     scenario_to_dict,
+    value_kind,
 )
 
 __all__ = [
@@ -216,22 +217,6 @@ class Campaign:
 # Small checked readers over the marked YAML data of scenario_file
 
 
-def _kind(value: Any) -> str:
-    if value is None:
-        return "nothing (null)"
-    if isinstance(value, bool):
-        return f"a boolean ({str(value).lower()})"
-    if isinstance(value, int | float):
-        return f"a number ({value!r})"
-    if isinstance(value, str):
-        return f"a string ({value!r})"
-    if isinstance(value, list):
-        return "a list"
-    if isinstance(value, dict):
-        return "a mapping"
-    return type(value).__name__
-
-
 def _line(container: Any, key: Any = _MISSING) -> int | None:
     """The line of ``key`` in a marked mapping (or of item ``key`` of a marked list), else the
     container's own line."""
@@ -260,7 +245,7 @@ class _Reader:
         if value is None:
             return {}
         if not isinstance(value, dict):
-            raise self.error(field_name, f"must be a mapping, got {_kind(value)}", line)
+            raise self.error(field_name, f"must be a mapping, got {value_kind(value)}", line)
         return value
 
     def check_keys(self, data: dict, allowed: Sequence[str], prefix: str) -> None:
@@ -293,7 +278,7 @@ class _Reader:
         want = "an integer" if integer else "a number"
         bad_type = isinstance(value, bool) or not isinstance(value, int | float)
         if bad_type or (integer and isinstance(value, float) and not value.is_integer()):
-            raise self.error(where, f"must be {want}, got {_kind(value)}", _line(data, key))
+            raise self.error(where, f"must be {want}, got {value_kind(value)}", _line(data, key))
         if not math.isfinite(value):
             raise self.error(where, f"must be finite, got {value!r}", _line(data, key))
         if positive and value <= 0:
@@ -319,7 +304,7 @@ def _plain(value: Any) -> Any:
 def _parse_path(text: Any, reader: _Reader, field_name: str, line: int | None) -> tuple[str, ...]:
     if not isinstance(text, str) or not text:
         raise reader.error(
-            field_name, f"a path must be a non-empty string, got {_kind(text)}", line
+            field_name, f"a path must be a non-empty string, got {value_kind(text)}", line
         )
     segments = tuple(text.split("."))
     for seg in segments:
@@ -376,7 +361,7 @@ def apply_path(raw: dict, path: Sequence[str], value: Any) -> None:
                 node[seg] = {}
             node = node[seg]
         else:
-            raise KeyError(f"{'.'.join(walked)} holds {_kind(node)}, not a mapping or list")
+            raise KeyError(f"{'.'.join(walked)} holds {value_kind(node)}, not a mapping or list")
         walked.append(seg)
 
 
@@ -501,7 +486,7 @@ def parse_campaign(
     """
     rd = _Reader(source)
     if not isinstance(raw, dict):
-        raise rd.error("(top level)", f"must be a mapping, got {_kind(raw)}", 1)
+        raise rd.error("(top level)", f"must be a mapping, got {value_kind(raw)}", 1)
     rd.check_keys(raw, _TOP_KEYS, "")
     if "name" not in raw:
         raise rd.error("(top level)", "missing required key 'name'", _line(raw))
@@ -515,13 +500,15 @@ def parse_campaign(
     description = raw.get("description", "") or ""
     if not isinstance(description, str):
         raise rd.error(
-            "description", f"must be a string, got {_kind(description)}", _line(raw, "description")
+            "description",
+            f"must be a string, got {value_kind(description)}",
+            _line(raw, "description"),
         )
     keep = raw.get("keep_timeseries", False)
     if not isinstance(keep, bool):
         raise rd.error(
             "keep_timeseries",
-            f"must be true or false, got {_kind(keep)}",
+            f"must be true or false, got {value_kind(keep)}",
             _line(raw, "keep_timeseries"),
         )
 
@@ -673,7 +660,7 @@ def _parse_bases(rd: _Reader, raw: dict, base_dir: Path) -> list[_Base]:
             file_value = entry
         if not isinstance(file_value, str) or not file_value:
             raise rd.error(
-                where, f"must be a scenario file path, got {_kind(file_value)}", entry_line
+                where, f"must be a scenario file path, got {value_kind(file_value)}", entry_line
             )
         path = Path(file_value)
         if not path.is_absolute():
@@ -729,7 +716,9 @@ def _grid_values(rd: _Reader, spec: Any, where: str, line: int | None) -> tuple[
             values = tuple(range(int(first), int(last) + 1))
     else:
         raise rd.error(
-            where, f"must be a list of values (use 'set' for one value), got {_kind(spec)}", line
+            where,
+            f"must be a list of values (use 'set' for one value), got {value_kind(spec)}",
+            line,
         )
     for i, v in enumerate(values):
         for u in values[:i]:
@@ -745,7 +734,7 @@ def _numbers(rd: _Reader, args: Any, where: str, line: int | None, n: int) -> li
         or any(isinstance(a, bool) or not isinstance(a, int | float) for a in args)
         or not all(math.isfinite(a) for a in args)
     ):
-        raise rd.error(where, f"needs a list of {n} finite numbers, got {_kind(args)}", line)
+        raise rd.error(where, f"needs a list of {n} finite numbers, got {value_kind(args)}", line)
     return list(args)
 
 

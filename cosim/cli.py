@@ -32,7 +32,7 @@ class _Parser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="ftac",
-        description="Fault-tolerant 747 control: trim, run scenarios, batch campaigns, compare plants.",
+        description="Fault-tolerant 747 control: trim, run, batch, compare plants.",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True

@@ -39,6 +39,7 @@ from cosim.scenario import (
     Scenario,
     SensorSpec,
 )
+from cosim.sensors import NOISE_CHANNELS
 from ftac.registry import CONTROLLERS
 
 __all__ = [
@@ -53,6 +54,7 @@ __all__ = [
     "read_scenario_dict",
     "scenario_summary",
     "scenario_to_dict",
+    "value_kind",
     "write_scenario_yaml",
 ]
 
@@ -61,13 +63,6 @@ ACTUATOR_GROUPS: Mapping[str, tuple[str, ...]] = {
     "engines": ("engine_1", "engine_2", "engine_3", "engine_4"),
 }
 ACTUATOR_MODELS: tuple[str, ...] = ("ideal", "realistic")
-NOISE_CHANNELS: tuple[str, ...] = (
-    "theta_deg",
-    "q_degps",
-    "airspeed_mps",
-    "alpha_deg",
-    "altitude_m",
-)
 # Eq. 17 parameters; the file gives each as ``<name>_pct``.
 UNCERTAINTY_NAMES: tuple[str, ...] = ("mass", "iyy", "chord", "dynamic_pressure", "area")
 
@@ -273,7 +268,7 @@ def read_scenario_dict(path: str | Path) -> dict:
         raise ScenarioFileError(source, "(file)", "the file is empty; a scenario is a mapping")
     if not isinstance(data, dict):
         raise ScenarioFileError(
-            source, "(top level)", f"must be a mapping of keys, got {_kind(data)}", 1
+            source, "(top level)", f"must be a mapping of keys, got {value_kind(data)}", 1
         )
     return data
 
@@ -303,7 +298,8 @@ def load_scenario(path: str | Path) -> Scenario:
 # Checked access to one mapping
 
 
-def _kind(value: Any) -> str:
+def value_kind(value: Any) -> str:
+    """How a YAML value reads in an error message: ``a number (3)``, ``a list``, ..."""
     if value is None:
         return "nothing (null)"
     if isinstance(value, bool):
@@ -398,7 +394,7 @@ class _Map:
             return None
         want = "an integer" if integer else "a number"
         if isinstance(value, bool) or not isinstance(value, int | float):
-            raise self.error(key, f"must be {want}, got {_kind(value)}")
+            raise self.error(key, f"must be {want}, got {value_kind(value)}")
         if integer and isinstance(value, float):
             if not value.is_integer():
                 raise self.error(key, f"must be {want}, got {value!r}")
@@ -420,7 +416,7 @@ class _Map:
         if key not in self.data:
             return value
         if not isinstance(value, str):
-            raise self.error(key, f"must be a string, got {_kind(value)}")
+            raise self.error(key, f"must be a string, got {value_kind(value)}")
         if choices is not None and value not in choices:
             raise self.error(key, _unknown_name(value, choices))
         return value
@@ -434,7 +430,7 @@ class _Map:
         if value is None and optional:
             value = {}
         if not isinstance(value, dict):
-            raise self.error(key, f"must be a mapping, got {_kind(value)}")
+            raise self.error(key, f"must be a mapping, got {value_kind(value)}")
         return _Map(value, self.field(key), self.source, getattr(value, "line", self.line_of(key)))
 
     def items(self, key: str) -> list[tuple[Any, str, int | None]]:
@@ -443,7 +439,7 @@ class _Map:
         if value is None:
             return []
         if not isinstance(value, list):
-            raise self.error(key, f"must be a list, got {_kind(value)}")
+            raise self.error(key, f"must be a list, got {value_kind(value)}")
         lines = getattr(value, "item_lines", None) or [self.line_of(key)] * len(value)
         return [(v, f"{self.field(key)}[{i}]", lines[i]) for i, v in enumerate(value)]
 
@@ -466,7 +462,7 @@ def _unknown_name(value: str, choices: Sequence[str]) -> str:
 
 def _item_map(value: Any, path: str, source: str, line: int | None) -> _Map:
     if not isinstance(value, dict):
-        raise ScenarioFileError(source, path, f"must be a mapping, got {_kind(value)}", line)
+        raise ScenarioFileError(source, path, f"must be a mapping, got {value_kind(value)}", line)
     return _Map(value, path, source, getattr(value, "line", line))
 
 
@@ -495,7 +491,9 @@ def parse_scenario(raw: Mapping[str, Any], source: str = "<memory>") -> Scenario
         reason.
     """
     if not isinstance(raw, Mapping):
-        raise ScenarioFileError(source, "(top level)", f"must be a mapping, got {_kind(raw)}", 1)
+        raise ScenarioFileError(
+            source, "(top level)", f"must be a mapping, got {value_kind(raw)}", 1
+        )
     top = _Map(raw, "", source, getattr(raw, "line", None))
     top.check_keys(_TOP_KEYS, required=("name", "duration_s", "initial"))
 
@@ -556,7 +554,9 @@ def _parse_controllers(top: _Map) -> tuple[str, ...]:
     names: list[str] = []
     for value, path, line in entries:
         if not isinstance(value, str):
-            raise ScenarioFileError(top.source, path, f"must be a string, got {_kind(value)}", line)
+            raise ScenarioFileError(
+                top.source, path, f"must be a string, got {value_kind(value)}", line
+            )
         if value not in known:
             raise ScenarioFileError(top.source, path, _unknown_name(value, known), line)
         if value in names:
@@ -719,7 +719,7 @@ def _resolve_actuators(fault: _Map) -> tuple[str, ...]:
     names: list[str] = []
     for entry in entries:
         if not isinstance(entry, str):
-            raise fault.error("actuator", f"must be an actuator name, got {_kind(entry)}")
+            raise fault.error("actuator", f"must be an actuator name, got {value_kind(entry)}")
         if entry not in known:
             raise fault.error("actuator", _unknown_name(entry, known))
         for name in ACTUATOR_GROUPS.get(entry, (entry,)):
