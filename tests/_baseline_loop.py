@@ -32,6 +32,19 @@ def rk4(x: np.ndarray, u: np.ndarray, params: B747Params, dt_s: float) -> np.nda
     return x + dt_s / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
+def hold(trim, **changes) -> Command:
+    """A command holding ``trim``'s attitude and speed, with ``changes`` applied."""
+    values = dict(
+        theta_rad=trim.theta_rad,
+        theta_dot_radps=0.0,
+        airspeed_mps=trim.airspeed_mps,
+        airspeed_dot_mps2=0.0,
+        theta_ddot_radps2=0.0,
+    )
+    values.update(changes)
+    return Command(**values)
+
+
 def measurement(t_s: float, x: np.ndarray, positions: np.ndarray) -> Measurement:
     return Measurement(t_s, x[THETA], x[Q], x[V], x[ALPHA], x[H], np.array(positions, float))
 

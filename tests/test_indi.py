@@ -6,12 +6,12 @@ import math
 
 import numpy as np
 import pytest
-from _baseline_loop import measurement, step_metrics, step_response, trim_7000_230
+from _baseline_loop import hold, measurement, step_metrics, step_response, trim_7000_230
 
 from aircraft.b747_params import B747Params
 from aircraft.errors import FtacError
 from aircraft.reduced_model import control_affine
-from ftac.controller import DIAGNOSTIC_NAMES, Command, Controller
+from ftac.controller import DIAGNOSTIC_NAMES, Controller
 from ftac.indi import INDIController
 from ftac.registry import make_controller
 
@@ -21,18 +21,6 @@ DT = 0.01
 @pytest.fixture(scope="module")
 def trim():
     return trim_7000_230()
-
-
-def hold(trim, **changes):
-    values = dict(
-        theta_rad=trim.theta_rad,
-        theta_dot_radps=0.0,
-        airspeed_mps=trim.airspeed_mps,
-        airspeed_dot_mps2=0.0,
-        theta_ddot_radps2=0.0,
-    )
-    values.update(changes)
-    return Command(**values)
 
 
 def test_registry_builds_a_controller():
