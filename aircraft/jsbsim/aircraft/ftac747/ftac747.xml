@@ -31,7 +31,7 @@
 
   <fileheader>
     <author> ftac project </author>
-    <filecreationdate> 2024-01-01 </filecreationdate>
+    <filecreationdate> 2026-12-13 </filecreationdate>
     <version> 1.0 </version>
     <description> Boeing 747-100/200, cruise, split pitch controls with fault stages </description>
     <license licenseName="MIT" licenseURL="https://opensource.org/licenses/MIT"/>
