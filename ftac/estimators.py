@@ -11,11 +11,12 @@ only in how ``rho1_hat`` and ``rho2_hat`` are obtained (Section V):
 =================  =========================================================================
 
 Each factory is called as ``factory(dt_s=..., **options)``. Options of the SMC core:
-``params, mu, eta, r, boundary_layer, dead_zone, k_theta_per_s, q_scale_degps,
-airspeed_scale_mps, anti_windup`` (see :class:`ftac.smc.SlidingModeController`). Network
-options take a ``rho1_`` or ``rho2_`` prefix and name an :class:`ftac.scfnn.SCFNN` parameter
-(``rho1_weight_rate``, ``rho2_max_rules``, ...); ``removal_window_s`` (seconds, both networks)
-replaces ``removal_window_steps``. The FLS grid: ``grid_points`` per input over
+``params, mu, eta, r, boundary_layer, layer_time_constant_s, trim_referenced, dead_zone,
+k_theta_per_s, q_scale_degps, airspeed_scale_mps, anti_windup, sample_layer`` (see
+:class:`ftac.smc.SlidingModeController`). Network options take a ``rho1_`` or ``rho2_``
+prefix and name an :class:`ftac.scfnn.SCFNN` parameter (``rho1_weight_rate``,
+``rho2_max_rules``, ...); ``removal_window_s`` (seconds, both networks) replaces
+``removal_window_steps``. The FLS grid: ``grid_points`` per input over
 ``[-grid_half_span, grid_half_span]`` (scaled error units), widths equal to the grid spacing.
 ``fixed_smc`` takes ``rho1_hat`` and ``rho2_hat``. An unknown option raises :class:`FtacError`.
 
@@ -36,9 +37,8 @@ Defaults and why (scaled units: q in deg/s, V in m/s; ``z = y = e_s``):
   ``eta``, the baseline the adaptive estimators improve on.
 
 These numbers were chosen by reasoning about magnitudes and checked on the fault-free nominal
-model; they are the same for every estimator. On the paper's Scenario I (reduced plant, all
-Eq. 17 factors +20 %, Factor 2 faults at 7 s, ideal actuators, 30 s, 100 Hz) they gave
-e_theta = 0.080 (scfnn), 0.098 (self_learning), 0.099 (fls) and 1.64 deg (fixed_smc).
+model; they are the same for every estimator. Measured results on the paper's scenarios and
+on JSBSim are in docs/results.md.
 """
 
 from __future__ import annotations
@@ -68,6 +68,8 @@ _SMC_OPTIONS = (
     "eta",
     "r",
     "boundary_layer",
+    "layer_time_constant_s",
+    "trim_referenced",
     "dead_zone",
     "k_theta_per_s",
     "q_scale_degps",

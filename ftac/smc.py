@@ -19,18 +19,35 @@ Allocation is unchanged by row scaling.
     u = allocation of (D g0) u = v                                       (ftac.allocation)
 
 ``f0``, ``g0`` come from the nominal model (:func:`aircraft.reduced_model.control_affine_scalar`)
-at the measured state. ``||e||^(r-1) e`` is continuous at 0 for 0 < r < 1 and is taken as 0
-there. The integral starts at ``-e_s(0) / mu`` so that ``S(0) = 0`` (sliding from the first
-sample); it is held while an actuator is at a position limit (``anti_windup``), because the
-paper's law assumes none. ``delta = 0`` is the paper's unit-vector law; ``delta > 0`` is a
-boundary layer (inside it, a linear gain ``K / delta`` on ``S``). The default is the paper's
-law; at 100 Hz its discrete switching shows as chatter of about ``K * dt`` in ``S`` and of
-``K`` in the virtual control, which the ideal actuators pass through. It is kept as the default
-because it tracks best under the paper's Scenario I; a fixed ``delta`` smooths the fault-free
-case, but once ``rho1_hat`` has grown the linear gain ``K / delta`` exceeds the sampling limit
-``2 / dt`` and the chatter returns, and ``sample_layer`` (``delta + K dt``) removes the chatter
-at the cost of holding ``||S||`` near ``dt`` times the disturbance, above the dead zone, so the
-adaptive gains climb to their bounds.
+at the measured state, less (``trim_referenced``) the model's residual ``f0 + g0 u_trim`` at the
+plant's own trim point, so that the design model is exact where the plant says it is trimmed
+(JSBSim trims at alpha 2.4 deg where the nominal model, trimmed at 0.9 deg, predicts a pitch
+acceleration of 5 deg/s^2, more than ``eta``). ``||e||^(r-1) e`` is continuous at 0 for
+0 < r < 1 and is taken as 0 there. The integral starts at ``-e_s(0) / mu`` so that ``S(0) = 0``
+(sliding from the first sample).
+
+**Anti-windup.** The paper's law assumes no actuator limits. Per channel (pitch, speed), the
+integral is held while an actuator that matters to that channel (at least 10 % of the channel's
+authority ``|g_ij| * range_j``) is clipped and integrating would push ``|S_i|`` further out;
+otherwise it runs. Holding both channels whenever any actuator clipped froze the pitch integral
+whenever the speed channel's thrust hit a stop, and could lock the integral at a wound-up value
+while the surfaces sat on their stops after a fault.
+
+**Switching term.** ``S / (||S|| + delta + K tau)`` with ``K = rho1 + rho2 ||F|| + eta``.
+``delta = tau = 0`` is the paper's unit-vector law (``sample_layer`` adds ``K dt``, the
+one-sample version of ``tau``). On the ideal actuators of the paper the unit vector's switching
+at 100 Hz passes straight to the surfaces and the throttle (measured on Scenario I: 179 deg/s
+elevator total variation per second, thrust bang-bang 0 .. 120 kN). Through rate-limited,
+lagged actuators it is a relay in a loop with lag, which limit-cycles, and the limit cycle keeps
+``||S||`` above the dead zone, so the bounds adapt upwards and the cycle grows (measured,
+fault-free 2 deg step: +-5 deg pitch oscillation at 0.45 Hz on JSBSim and on the reduced plant
+with realistic actuators, ``rho1_hat`` up to 550). A fixed ``delta`` alone is not enough: once
+``rho1_hat`` has grown, the layer's linear gain ``K / delta`` exceeds what the lagged loop
+tolerates. With ``tau`` the gain is at most ``1 / tau`` whatever the bounds do. Defaults
+``delta = 0.5``, ``tau = 0.25`` s from a sweep (fault-free step on JSBSim, realistic actuators):
+``tau = 0.1`` s leaves a 2 Hz elevator limit cycle (5.3 deg/s of total variation per second,
+rate-limited 93 % of the time), ``tau = 0.25`` s removes it (0.9 deg/s, 10 %); on the paper's
+Scenario I (ideal actuators) the price is a slower fault recovery (see docs/results.md).
 
 **Bound estimators** (``ftac.estimators``) supply ``rho1_hat`` and ``rho2_hat`` from the scaled
 tracking error ``e_s`` (the SCFNN inputs ``z = y = e_s``) and adapt while ``||S||`` exceeds the
@@ -88,6 +105,7 @@ __all__ = [
     "STATE_FIELDS",
     "BoundEstimator",
     "SlidingModeController",
+    "channel_saturated",
     "hypot2",
     "smc_begin",
     "smc_finish",
@@ -155,10 +173,11 @@ def hypot2(x: float, y: float) -> float:
 CONFIG_FIELDS: tuple[str, ...] = (
     "mu", "eta", "r", "boundary_layer", "dead_zone", "k_theta_per_s", "q_limit_radps",
     "scale_q", "scale_v", "anti_windup", "sample_layer", "dt_s", "networks",
-    "rho1_fixed", "rho2_fixed",
+    "rho1_fixed", "rho2_fixed", "layer_time_constant_s", "trim_bias_q", "trim_bias_v",
+    "aw_share",
 )  # fmt: skip
 (_MU, _ETA, _R, _BL, _DZ, _KTH, _QLIM, _DQ, _DV, _AW, _SL, _DT, _NETS, _RHO1F,
- _RHO2F) = range(len(CONFIG_FIELDS))  # fmt: skip
+ _RHO2F, _TAU, _BQ, _BV, _AWSHARE) = range(len(CONFIG_FIELDS))  # fmt: skip
 # Entries of the compiled step's state array; the last 12 are u_last (4) and the scaled g0 rows.
 STATE_FIELDS: tuple[str, ...] = (
     "integral_0", "integral_1", "started", "pe_0", "pe_1", "s_0", "s_1", "f_0", "f_1",
@@ -172,6 +191,42 @@ _G1 = _G0 + 4
 _STATE_SIZE = _G1 + 4
 # Rows of the allocation table: inverse weights, lower and upper limits, trim (preferred point).
 _WINV, _LO, _HI, _UTRIM = 0, 1, 2, 3
+# An actuator counts for a channel's anti-windup when it holds at least this share of the
+# channel's authority |g_ij| * range_j: in pitch the surfaces (thrust: about 1 %), in speed the
+# engines.
+_AW_SHARE = 0.1
+
+
+def channel_saturated(
+    g_row: np.ndarray, u: np.ndarray, lower: np.ndarray, upper: np.ndarray, share: float
+) -> bool:
+    """Whether an actuator that matters to one virtual-control channel sits at a limit.
+
+    Parameters
+    ----------
+    g_row : numpy.ndarray, shape (n,)
+        The channel's row of ``g0`` (any row scaling).
+    u, lower, upper : numpy.ndarray, shape (n,)
+        Clipped commands and position limits (actuator units).
+    share : float
+        An actuator matters when ``|g_j| (upper_j - lower_j)`` is at least ``share`` of the sum
+        over all actuators.
+
+    Returns
+    -------
+    bool
+        True when a mattering actuator's command equals one of its limits.
+    """
+    total = 0.0
+    for j in range(len(u)):
+        total += abs(g_row[j]) * (upper[j] - lower[j])
+    if not total > 0.0:
+        return False
+    for j in range(len(u)):
+        if abs(g_row[j]) * (upper[j] - lower[j]) >= share * total:
+            if u[j] <= lower[j] or u[j] >= upper[j]:
+                return True
+    return False
 
 
 def smc_begin(
@@ -230,8 +285,8 @@ def smc_begin(
     state[_PE0] = pe0
     state[_PE1] = pe1
     g = control_affine_scalar(airspeed_mps, alpha_rad, q_radps, theta_rad, altitude_m, params)
-    state[_F0] = dq * g[0] - dq * q_d_dot + mu * pe0
-    state[_F1] = dv * g[1] - dv * airspeed_dot_cmd_mps2 + mu * pe1
+    state[_F0] = dq * (g[0] - cfg[_BQ]) - dq * q_d_dot + mu * pe0
+    state[_F1] = dv * (g[1] - cfg[_BV]) - dv * airspeed_dot_cmd_mps2 + mu * pe1
     for i in range(4):
         state[_G0 + i] = dq * g[2 + i]
         state[_G1 + i] = dv * g[6 + i]
@@ -281,6 +336,7 @@ def smc_finish(
     den = s_norm + cfg[_BL]
     if cfg[_SL] != 0.0:
         den += gain * dt
+    den += gain * cfg[_TAU]
     if den > 0.0:
         k = gain / den
         v0 = -(f0 + k * s0)
@@ -308,8 +364,19 @@ def smc_finish(
     if nets and s_norm > cfg[_DZ]:
         scfnn_adapt(1.0, dt, z, rules1, meta1, net_cfg1)
         scfnn_adapt(rho1 + (1.0 + rho2) * f_norm + eta, dt, z, rules2, meta2, net_cfg2)
-    if not (cfg[_AW] != 0.0 and state[_SAT] != 0.0):
+    hold0 = False
+    hold1 = False
+    if cfg[_AW] != 0.0 and state[_SAT] != 0.0:
+        lo = alloc[_LO]
+        hi = alloc[_HI]
+        share = cfg[_AWSHARE]
+        hold0 = state[_PE0] * s0 > 0.0 and channel_saturated(state[_G0:_G1], u_out, lo, hi, share)
+        hold1 = state[_PE1] * s1 > 0.0 and channel_saturated(
+            state[_G1:_STATE_SIZE], u_out, lo, hi, share
+        )
+    if not hold0:
         state[_I0] += dt * state[_PE0]
+    if not hold1:
         state[_I1] += dt * state[_PE1]
     state[_RHO1] = rho1
     state[_RHO2] = rho2
@@ -336,6 +403,7 @@ smc_begin_kernel = compiled(
 smc_finish_kernel = compiled(
     smc_finish,
     hypot2=_hypot2_kernel,
+    channel_saturated=compiled(channel_saturated),
     scfnn_output=scfnn_output_kernel,
     scfnn_adapt=scfnn_adapt_kernel,
     allocate_pair=allocate_pair_kernel,
@@ -386,7 +454,16 @@ class SlidingModeController:
         of 6e-3 scaled units at r = 0.5 (measured: 56 deg/s of elevator total variation per
         second, fault-free, with a 0.1 boundary layer) and 3e-5 at r = 0.75 (0.4 deg/s).
     boundary_layer : float
-        ``delta`` >= 0 in scaled units (0 = the paper's law).
+        ``delta`` >= 0 in scaled units. Default 0.5; 0 together with
+        ``layer_time_constant_s = 0`` is the paper's unit-vector law.
+    layer_time_constant_s : float
+        ``tau`` >= 0, s: the layer widens by ``K * tau`` (``K`` the switching gain), so that
+        inside it the linear gain ``K / (delta + K tau)`` never exceeds ``1 / tau`` however far
+        the bounds have adapted. Default 0.25 s (see the module notes).
+    trim_referenced : bool
+        Subtract the nominal model's residual ``f0 + g0 u_trim`` at the plant's trim point (the
+        ``TrimPoint`` given to :meth:`reset`), so the design model is exact at the trim the
+        plant reports. Default True.
     dead_zone : float
         Adaptation runs only while ``||S||`` exceeds this, scaled units.
     k_theta_per_s : float
@@ -394,7 +471,8 @@ class SlidingModeController:
     q_scale_degps, airspeed_scale_mps : float
         One scaled unit of pitch rate (deg/s) and airspeed (m/s).
     anti_windup : bool
-        Hold the manifold integral while any actuator is clipped.
+        Per channel (pitch, speed), hold the manifold integral while an actuator that matters
+        to that channel is clipped and integrating would drive ``|S_i|`` further out.
     sample_layer : bool
         Widen the boundary layer by ``K * dt`` (``K`` the switching gain), so the switching term
         never asks for more than cancelling ``S`` within one sample.
@@ -411,7 +489,9 @@ class SlidingModeController:
         mu: float = 15.0,
         eta: float = 2.0,
         r: float = 0.75,
-        boundary_layer: float = 0.0,
+        boundary_layer: float = 0.5,
+        layer_time_constant_s: float = 0.25,
+        trim_referenced: bool = True,
         dead_zone: float = 0.05,
         k_theta_per_s: float = 2.0,
         q_scale_degps: float = 1.0,
@@ -428,6 +508,8 @@ class SlidingModeController:
         self.eta = float(eta)
         self.r = float(r)
         self.boundary_layer = float(boundary_layer)
+        self.layer_time_constant_s = float(layer_time_constant_s)
+        self.trim_referenced = bool(trim_referenced)
         self.dead_zone = float(dead_zone)
         self.k_theta_per_s = float(k_theta_per_s)
         self.q_scale_degps = float(q_scale_degps)
@@ -448,6 +530,7 @@ class SlidingModeController:
             ("eta", self.eta > 0.0, "must be > 0"),
             ("r", 0.0 < self.r <= 1.0, "must be in (0, 1]"),
             ("boundary_layer", self.boundary_layer >= 0.0, "must be >= 0"),
+            ("layer_time_constant_s", self.layer_time_constant_s >= 0.0, "must be >= 0"),
             ("dead_zone", self.dead_zone >= 0.0, "must be >= 0"),
             ("k_theta_per_s", self.k_theta_per_s > 0.0, "must be > 0"),
             ("q_scale_degps", self.q_scale_degps > 0.0, "must be > 0"),
@@ -479,7 +562,26 @@ class SlidingModeController:
         self.s_norm_ = 0.0
         self.q_cmd_radps_ = 0.0
         self.f_norm_ = 0.0
+        self.trim_bias_ = self._trim_bias(trim) if self.trim_referenced else (0.0, 0.0)
         self._build_kernel_state(lower, upper)
+
+    def _trim_bias(self, trim: TrimPoint) -> tuple[float, float]:
+        """The nominal model's ``(q_dot rad/s^2, V_dot m/s^2)`` at the plant's trim point.
+
+        Zero when the plant is the nominal model itself; on JSBSim (trimmed at alpha 2.4 deg
+        against the nominal model's 0.9 deg) the pitch term is about 5 deg/s^2, more than
+        ``eta``, which the switching term would otherwise have to fight for the whole run.
+        """
+        g = control_affine_scalar(
+            trim.airspeed_mps, trim.alpha_rad, 0.0, trim.theta_rad, trim.altitude_m,
+            self.packed_params_,
+        )  # fmt: skip
+        u = self.u_trim_
+        bias_q = g[0] + g[2] * u[0] + g[3] * u[1] + g[4] * u[2] + g[5] * u[3]
+        bias_v = g[1] + g[6] * u[0] + g[7] * u[1] + g[8] * u[2] + g[9] * u[3]
+        if not (math.isfinite(bias_q) and math.isfinite(bias_v)):
+            raise FtacError(f"controller {self.name}: nominal model not finite at the trim point")
+        return bias_q, bias_v
 
     def _build_kernel_state(self, lower: np.ndarray, upper: np.ndarray) -> None:
         """Arrays of the compiled step; ``kernel_`` False (plain-Python step) without numba or
@@ -505,6 +607,9 @@ class SlidingModeController:
         cfg[_NETS] = 0.0 if nets is None else 1.0
         cfg[_RHO1F] = rho1_fixed
         cfg[_RHO2F] = rho2_fixed
+        cfg[_TAU] = self.layer_time_constant_s
+        cfg[_BQ], cfg[_BV] = self.trim_bias_
+        cfg[_AWSHARE] = _AW_SHARE
         self.kernel_config_ = cfg
         state = np.zeros(_STATE_SIZE)
         state[_ULAST : _ULAST + 4] = self.u_trim_
@@ -587,8 +692,9 @@ class SlidingModeController:
                 self.packed_params_,
             )
         )  # fmt: skip
-        f0 = dq * f_q - dq * q_d_dot + mu * pe0
-        f1 = dv * f_v - dv * command.airspeed_dot_mps2 + mu * pe1
+        bias_q, bias_v = self.trim_bias_
+        f0 = dq * (f_q - bias_q) - dq * q_d_dot + mu * pe0
+        f1 = dv * (f_v - bias_v) - dv * command.airspeed_dot_mps2 + mu * pe1
         f_norm = math.hypot(f0, f1)
 
         rho1, rho2 = self.estimator.estimate(e0, e1)
@@ -597,6 +703,7 @@ class SlidingModeController:
         den = s_norm + self.boundary_layer
         if self.sample_layer:
             den += gain * self.dt_s
+        den += gain * self.layer_time_constant_s
         if den > 0.0:
             k = gain / den
             v0 = -(f0 + k * s0)
@@ -618,8 +725,15 @@ class SlidingModeController:
             self.u_last_ = u
         self.estimator.adapt(s_norm > self.dead_zone, f_norm, self.eta, self.dt_s)
 
-        if not (self.anti_windup and self.allocator_.saturated_):
+        hold0 = hold1 = False
+        if self.anti_windup and self.allocator_.saturated_:
+            lo = self.allocator_._lo
+            hi = self.allocator_._hi
+            hold0 = pe0 * s0 > 0.0 and channel_saturated(row0, u, lo, hi, _AW_SHARE)
+            hold1 = pe1 * s1 > 0.0 and channel_saturated(row1, u, lo, hi, _AW_SHARE)
+        if not hold0:
             integral[0] += self.dt_s * pe0
+        if not hold1:
             integral[1] += self.dt_s * pe1
 
         self.rho1_hat_ = rho1
@@ -656,6 +770,8 @@ class SlidingModeController:
             "eta": self.eta,
             "r": self.r,
             "boundary_layer": self.boundary_layer,
+            "layer_time_constant_s": self.layer_time_constant_s,
+            "trim_referenced": self.trim_referenced,
             "dead_zone": self.dead_zone,
             "k_theta_per_s": self.k_theta_per_s,
             "q_scale_degps": self.q_scale_degps,

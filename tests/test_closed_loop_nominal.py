@@ -91,9 +91,11 @@ def test_boundary_layer_smooths_the_commands():
         t, _, u, _, _, _ = _fly("scfnn", duration_s=10.0, **options)
         return np.abs(np.diff(u[:, 2])).sum() / t[-1]
 
-    paper = stabilizer_variation_per_s()
-    layer = stabilizer_variation_per_s(boundary_layer=0.1)
-    assert layer < 0.05 * paper
+    paper = stabilizer_variation_per_s(boundary_layer=0.0, layer_time_constant_s=0.0)
+    fixed_layer = stabilizer_variation_per_s(boundary_layer=0.1, layer_time_constant_s=0.0)
+    default = stabilizer_variation_per_s()
+    assert fixed_layer < 0.05 * paper
+    assert default < 0.05 * paper
 
 
 @pytest.mark.slow

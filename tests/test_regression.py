@@ -43,18 +43,21 @@ REFERENCE_DIR = Path(__file__).resolve().parent / "reference"
 TOLERANCE = 1e-9
 REFERENCE_STRIDE = 10  # rows kept: 0, 10, 20, ... and the last (keeps the files small)
 
-# (case name, scenario file, controller). Paper Scenario I with all four SMC estimators and
-# Scenario II (sensor noise) with SCFNN, plus the realistic actuator model under a jam, a
-# runaway and an engine loss, so every fault path of the plant is covered.
+# (case name, scenario file, controller). Paper Scenario II (sensor noise) with SCFNN, Scenario I
+# with the other three SMC estimators, and the realistic actuator model under a jam, a runaway and
+# an engine loss, so every fault path of the plant is covered. Every case is checked not to be
+# chaotic: a 1e-12 m/s change of the initial airspeed moves no logged value by more than 1e-10
+# (relative where large), so the 1e-9 tolerance holds across CPUs. Scenario I with SCFNN does not
+# pass that check (a rule is created one sample earlier or later: rho1_hat moves by 7e-6), nor do
+# the realistic-actuator scenarios with SCFNN (the reduced plant's thrust limit cycle).
 CASES: tuple[tuple[str, str, str], ...] = (
-    ("paper_scenario_1_scfnn", "paper_scenario_1.yaml", "scfnn"),
+    ("paper_scenario_2_scfnn", "paper_scenario_2.yaml", "scfnn"),
     ("paper_scenario_1_self_learning", "paper_scenario_1.yaml", "self_learning"),
     ("paper_scenario_1_fls", "paper_scenario_1.yaml", "fls"),
     ("paper_scenario_1_fixed_smc", "paper_scenario_1.yaml", "fixed_smc"),
-    ("paper_scenario_2_scfnn", "paper_scenario_2.yaml", "scfnn"),
-    ("elevator_jam_scfnn", "elevator_jam.yaml", "scfnn"),
-    ("stabilizer_runaway_scfnn", "stabilizer_runaway.yaml", "scfnn"),
-    ("engine_out_scfnn", "engine_out.yaml", "scfnn"),
+    ("elevator_jam_fixed_smc", "elevator_jam.yaml", "fixed_smc"),
+    ("stabilizer_runaway_fls", "stabilizer_runaway.yaml", "fls"),
+    ("engine_out_self_learning", "engine_out.yaml", "self_learning"),
 )
 CASE_IDS = [c[0] for c in CASES]
 
