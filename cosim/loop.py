@@ -27,6 +27,9 @@ from cosim.plant import N_ACTUATORS, FlightCondition, Plant, make_plant
 from cosim.references import build_reference
 from cosim.results import (
     MEASURED_COLUMNS,
+    NETWORK_COLUMNS,
+    NETWORK_NAMES,
+    NETWORK_SAMPLE_HZ,
     REFERENCE_COLUMNS,
     TRUTH_COLUMNS,
     RunResult,
@@ -179,6 +182,10 @@ def run_loop(
     # Fault state rows are written only where it changes: (first row, gain, bias, mode).
     fault_changes: list[tuple[int, np.ndarray, np.ndarray, np.ndarray]] = []
     fault_version = -1
+    # Fuzzy-network envelopes (Figs. 7-10), sampled at NETWORK_SAMPLE_HZ: (row, values).
+    networks = _fuzzy_networks(controller)
+    net_every = max(1, round(scenario.rate_hz / NETWORK_SAMPLE_HZ)) if networks else 0
+    net_samples: list[tuple[int, list[float]]] = []
     bar = _progress_bar(n, progress, f"{scenario.name}/{controller_name}")
     bar_every = max(1, n // 200)
     started = time.perf_counter()
@@ -222,6 +229,8 @@ def run_loop(
                    out.phi_rad, out.beta_rad, meas.theta_rad, meas.q_radps, meas.airspeed_mps,
                    meas.alpha_rad, meas.altitude_m))  # fmt: skip
         add_command(u4)
+        if net_every and k % net_every == 0:
+            net_samples.append((k, _network_envelope(networks)))
         if not (isfinite(u0) and isfinite(u1) and isfinite(u2) and isfinite(u3)):
             departure_reason = "non-finite controller command"
             departure_time = t
@@ -258,6 +267,10 @@ def run_loop(
         log[k0:k1, j_gain : j_gain + N_ACTUATORS] = gain
         log[k0:k1, j_bias : j_bias + N_ACTUATORS] = bias
         log[k0:k1, j_mode : j_mode + N_ACTUATORS] = mode
+    j_net = col[NETWORK_COLUMNS[0]]
+    for i, (k0, values) in enumerate(net_samples):
+        k1 = net_samples[i + 1][0] if i + 1 < len(net_samples) else n_logged
+        log[k0:k1, j_net : j_net + len(NETWORK_COLUMNS)] = values
     columns = {name: np.ascontiguousarray(log[:, j]) for name, j in col.items()}
     for a_col in names[j_mode : j_mode + N_ACTUATORS]:
         columns[a_col] = columns[a_col].astype(np.int64)
@@ -285,3 +298,38 @@ def run_loop(
         departure_time_s=departure_time,
         wall_time_s=wall,
     )
+
+
+def _fuzzy_networks(controller: Controller) -> list:
+    """The controller's fuzzy networks in :data:`NETWORK_NAMES` order, or ``[]``.
+
+    A controller with networks offers ``fuzzy_networks()``: a mapping from network name to an
+    object with ``parameter_extremes()`` and ``projection_bounds()`` (:class:`ftac.scfnn.SCFNN`).
+    """
+    get = getattr(controller, "fuzzy_networks", None)
+    found = get() if callable(get) else {}
+    if not found:
+        return []
+    return [found.get(name) for name in NETWORK_NAMES]
+
+
+def _network_envelope(networks: list) -> list[float]:
+    """Values of :data:`NETWORK_COLUMNS` now: per network, centre then width, each as
+    (min, max over rules and inputs, lower, upper projection bound)."""
+    values: list[float] = []
+    for net in networks:
+        if net is None:
+            values.extend([math.nan] * (len(NETWORK_COLUMNS) // len(NETWORK_NAMES)))
+            continue
+        ext = net.parameter_extremes()
+        box = net.projection_bounds()
+        for quantity in ("centre", "width"):
+            low = ext[f"{quantity}_min"]
+            high = ext[f"{quantity}_max"]
+            values += [
+                float(np.min(low)) if np.isfinite(low).all() else math.nan,
+                float(np.max(high)) if np.isfinite(high).all() else math.nan,
+                float(np.min(box[f"{quantity}_lower"])),
+                float(np.max(box[f"{quantity}_upper"])),
+            ]
+    return values

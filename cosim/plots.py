@@ -35,6 +35,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from aircraft.errors import FtacError
+from cosim.results import NETWORK_COLUMNS, NETWORK_NAMES
 from cosim.run_output import (
     FIGURES_DIR,
     SCENARIO_YAML,
@@ -54,13 +55,8 @@ __all__ = [
     "fault_onsets_s",
 ]
 
-NETWORKS: tuple[str, ...] = ("rho1", "rho2")
-BOUND_COLUMNS: tuple[str, ...] = tuple(
-    f"{quantity}_{stat}_{net}"
-    for net in NETWORKS
-    for quantity in ("centre", "width")
-    for stat in ("min", "max", "lower", "upper")
-)
+NETWORKS: tuple[str, ...] = NETWORK_NAMES
+BOUND_COLUMNS: tuple[str, ...] = NETWORK_COLUMNS
 FIGURE_NAMES: tuple[str, ...] = (
     "pitch.png",
     "airspeed.png",

@@ -6,6 +6,12 @@ state, the controller's actuator commands ``cmd_<a>`` and the fault state ``faul
 over the step, and ``pos_<a>``, the actuator positions the plant reports at the end of that step
 (for the ideal actuator model: the deflection held during the step, so a fault appears in
 ``pos_<a>`` on the row of its onset). Diagnostics are the controller's after its step.
+
+The fuzzy-network columns (:data:`NETWORK_COLUMNS`, paper Figs. 7-10) are the smallest and
+largest centre and width over all rules and inputs of each network (``*_min_*``, ``*_max_*``)
+and the network's projection bounds (``*_lower_*``, ``*_upper_*``). They are sampled at
+:data:`NETWORK_SAMPLE_HZ` and held in between (reading every rule each step would cost as much
+as the controller itself), and are NaN for controllers without fuzzy networks.
 """
 
 from __future__ import annotations
@@ -23,6 +29,9 @@ from ftac.controller import DIAGNOSTIC_NAMES
 __all__ = [
     "ACTUATOR_KINDS",
     "MEASURED_COLUMNS",
+    "NETWORK_COLUMNS",
+    "NETWORK_NAMES",
+    "NETWORK_SAMPLE_HZ",
     "REFERENCE_COLUMNS",
     "TRUTH_COLUMNS",
     "RunResult",
@@ -47,17 +56,26 @@ MEASURED_COLUMNS: tuple[str, ...] = (
     "altitude_meas_m",
 )
 ACTUATOR_KINDS: tuple[str, ...] = ("cmd", "pos", "fault_gain", "fault_bias", "fault_mode")
+NETWORK_NAMES: tuple[str, ...] = ("rho1", "rho2")
+NETWORK_COLUMNS: tuple[str, ...] = tuple(
+    f"{quantity}_{stat}_{net}"
+    for net in NETWORK_NAMES
+    for quantity in ("centre", "width")
+    for stat in ("min", "max", "lower", "upper")
+)
+NETWORK_SAMPLE_HZ = 5.0
 
 
 def column_names() -> tuple[str, ...]:
-    """All time-series columns, in order: t_s, reference, truth, measured, actuators, diagnostics.
+    """All time-series columns, in order: t_s, reference, truth, measured, actuators,
+    diagnostics, fuzzy-network envelopes.
 
     Actuator columns are grouped by kind: every ``cmd_<a>``, then every ``pos_<a>``, then
     ``fault_gain_<a>``, ``fault_bias_<a>``, ``fault_mode_<a>`` (``<a>`` in ``ACTUATOR_NAMES``).
     """
     actuator = tuple(f"{kind}_{a}" for kind in ACTUATOR_KINDS for a in ACTUATOR_NAMES)
     return ("t_s", *REFERENCE_COLUMNS, *TRUTH_COLUMNS, *MEASURED_COLUMNS, *actuator,
-            *DIAGNOSTIC_NAMES)  # fmt: skip
+            *DIAGNOSTIC_NAMES, *NETWORK_COLUMNS)  # fmt: skip
 
 
 @dataclass

@@ -154,7 +154,10 @@ def _load_reference(case: str) -> tuple[pd.DataFrame, dict, int]:
 
 
 def _compare_series(case: str, new: pd.DataFrame, ref: pd.DataFrame) -> None:
-    assert list(new.columns) == list(ref.columns), f"{case}: columns differ"
+    # Columns added since the reference was recorded are new signals, not changed ones.
+    missing = [c for c in ref.columns if c not in new.columns]
+    assert not missing, f"{case}: reference columns no longer logged: {missing}"
+    new = new[list(ref.columns)]
     assert len(new) == len(ref), f"{case}: {len(new)} kept rows, reference has {len(ref)}"
     worst = []
     for name in ref.columns:
