@@ -12,7 +12,8 @@ only in how ``rho1_hat`` and ``rho2_hat`` are obtained (Section V):
 
 Each factory is called as ``factory(dt_s=..., **options)``. Options of the SMC core:
 ``params, mu, eta, r, boundary_layer, layer_time_constant_s, trim_referenced, dead_zone,
-k_theta_per_s, q_scale_degps, airspeed_scale_mps, anti_windup, sample_layer`` (see
+k_theta_per_s, q_scale_degps, airspeed_scale_mps, anti_windup, sample_layer, mu_airspeed,
+layer_time_constant_airspeed_s`` (see
 :class:`ftac.smc.SlidingModeController`). Network options take a ``rho1_`` or ``rho2_``
 prefix and name an :class:`ftac.scfnn.SCFNN` parameter (``rho1_weight_rate``,
 ``rho2_max_rules``, ...); ``removal_window_s`` (seconds, both networks) replaces
@@ -76,6 +77,9 @@ _SMC_OPTIONS = (
     "airspeed_scale_mps",
     "anti_windup",
     "sample_layer",
+    "mu_airspeed",
+    "layer_time_constant_airspeed_s",
+    "airspeed_filter_time_constant_s",
 )
 _NETWORK_FIELDS = (
     "width_init",

@@ -11,10 +11,10 @@ V in m/s". ``mu``, ``eta``, ``rho1``, ``S`` and the dead zone are in these scale
 (``eta = 2`` is 2 deg/s^2 of pitch acceleration, or 2 m/s^2 along the flight path).
 Allocation is unchanged by row scaling.
 
-**Manifold and law.** With ``e_s = D (x - x_d)``::
+**Manifold and law.** With ``e_s = D (x - x_d)`` and ``M = diag(mu, mu_V)``::
 
-    S = e_s + mu * I,        dI/dt = ||e_s||^(r-1) e_s                    (Eq. 51)
-    F = D f0 - D x_d_dot + mu ||e_s||^(r-1) e_s
+    S = e_s + M I,           dI/dt = ||e_s||^(r-1) e_s                    (Eq. 51)
+    F = D f0 - D x_d_dot + M ||e_s||^(r-1) e_s
     v = -[F + (rho1_hat + rho2_hat ||F|| + eta) * S / (||S|| + delta)]    (Eq. 52)
     u = allocation of (D g0) u = v                                       (ftac.allocation)
 
@@ -49,6 +49,25 @@ tolerates. With ``tau`` the gain is at most ``1 / tau`` whatever the bounds do. 
 rate-limited 93 % of the time), ``tau = 0.25`` s removes it (0.9 deg/s, 10 %); on the paper's
 Scenario I (ideal actuators) the price is a slower fault recovery (see docs/results.md).
 
+**Speed channel.** The paper uses one scalar ``mu`` (15) for both channels, which makes the speed
+channel's demand ``mu ||e||^(r-1) e`` a 20-odd 1/s proportional gain on the airspeed error: far
+beyond the engines' ~1.5 s spool lag. Measured: a 0.5 Hz thrust limit cycle 0 .. 120 kN on the
+reduced plant with realistic engines (fault-free), and, with the paper's 0.1 m/s airspeed noise,
+thrust commands slammed to 0 in the first samples (JSBSim's engines then take ~9 s to spool
+back: 2.9 m/s of e_V). Per channel, standard practice for loops with unequal actuator
+bandwidths: the speed channel's manifold gain ``mu_V`` and layer time constant ``tau_V`` (the
+switching term's linear gain at most ``1 / tau_V``) both put its bandwidth at the engines'
+``1 / T_e`` (``T_e`` from :mod:`aircraft.actuator_limits`), and the measured airspeed passes a
+first-order filter (time constant ``T_e / 5``) whose prediction step integrates the nominal
+model's ``V_dot`` under the last command, so the filter smooths the noise without lagging the
+speed the commands produce (a plain low-pass of 0.3 s raised the fault-free e_V on JSBSim from
+0.005 to 0.043 m/s). ``mu_airspeed = layer_time_constant_airspeed_s = None`` and
+``airspeed_filter_time_constant_s = 0`` give the paper's scalar law. The pitch channel is
+unchanged: a low-pass on q and theta (20-50 ms) put the JSBSim fault-free run into a 96 %
+rate-limited elevator cycle, and a model-predicted one doubled e_theta under the paper's fault
+(the fault is a large model error), so the pitch channel still passes sensor noise to the
+surfaces (docs/results.md).
+
 **Bound estimators** (``ftac.estimators``) supply ``rho1_hat`` and ``rho2_hat`` from the scaled
 tracking error ``e_s`` (the SCFNN inputs ``z = y = e_s``) and adapt while ``||S||`` exceeds the
 dead zone.
@@ -73,6 +92,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from aircraft._jit import COMPILED, compiled
+from aircraft.actuator_limits import limits_for
 from aircraft.b747_params import B747Params
 from aircraft.errors import FtacError
 from aircraft.reduced_model import (
@@ -101,7 +121,10 @@ from ftac.scfnn import (
 )
 
 __all__ = [
+    "AIRSPEED_FILTER_TIME_CONSTANT_S",
     "CONFIG_FIELDS",
+    "ENGINE_MU_AIRSPEED",
+    "ENGINE_TIME_CONSTANT_S",
     "STATE_FIELDS",
     "BoundEstimator",
     "SlidingModeController",
@@ -112,6 +135,15 @@ __all__ = [
 ]
 
 _RAD2DEG = 180.0 / math.pi
+
+ENGINE_TIME_CONSTANT_S: float = limits_for("engine_1").time_constant_s
+"""Spool lag of the engines (:mod:`aircraft.actuator_limits`), s: the speed channel's default
+``layer_time_constant_airspeed_s``."""
+ENGINE_MU_AIRSPEED: float = 1.0 / ENGINE_TIME_CONSTANT_S
+"""The speed channel's default manifold gain, 1/s: its pole at the engines' bandwidth."""
+AIRSPEED_FILTER_TIME_CONSTANT_S: float = ENGINE_TIME_CONSTANT_S / 5.0
+"""Default time constant of the controller's airspeed filter, s: a fifth of the engine lag, so
+the filter's phase lag at the speed channel's bandwidth ``1 / T_engine`` is about 11 deg."""
 
 
 def _split(x: float) -> tuple[float, float]:
@@ -174,17 +206,19 @@ CONFIG_FIELDS: tuple[str, ...] = (
     "mu", "eta", "r", "boundary_layer", "dead_zone", "k_theta_per_s", "q_limit_radps",
     "scale_q", "scale_v", "anti_windup", "sample_layer", "dt_s", "networks",
     "rho1_fixed", "rho2_fixed", "layer_time_constant_s", "trim_bias_q", "trim_bias_v",
-    "aw_share",
+    "aw_share", "mu_airspeed", "layer_time_constant_airspeed_s",
+    "airspeed_filter_gain",
 )  # fmt: skip
 (_MU, _ETA, _R, _BL, _DZ, _KTH, _QLIM, _DQ, _DV, _AW, _SL, _DT, _NETS, _RHO1F,
- _RHO2F, _TAU, _BQ, _BV, _AWSHARE) = range(len(CONFIG_FIELDS))  # fmt: skip
+ _RHO2F, _TAU, _BQ, _BV, _AWSHARE, _MUV, _TAUV, _FAV) = range(len(CONFIG_FIELDS))  # fmt: skip
 # Entries of the compiled step's state array; the last 12 are u_last (4) and the scaled g0 rows.
 STATE_FIELDS: tuple[str, ...] = (
     "integral_0", "integral_1", "started", "pe_0", "pe_1", "s_0", "s_1", "f_0", "f_1",
     "f_norm", "s_norm", "rho1_hat", "rho2_hat", "q_cmd_radps", "saturated",
+    "airspeed_filtered_mps", "airspeed_dot_free_mps2", "airspeed_dot_predicted_mps2",
 )  # fmt: skip
 (_I0, _I1, _STARTED, _PE0, _PE1, _S0, _S1, _F0, _F1, _FNORM, _SNORM, _RHO1, _RHO2, _QCMD,
- _SAT) = range(len(STATE_FIELDS))  # fmt: skip
+ _SAT, _VF, _VDF, _VDP) = range(len(STATE_FIELDS))  # fmt: skip
 _ULAST = len(STATE_FIELDS)
 _G0 = _ULAST + 4
 _G1 = _G0 + 4
@@ -258,12 +292,22 @@ def smc_begin(
     ``params`` (packed nominal model), ``z`` (scaled error, shape (2,), written) and each
     network's ``(rules, meta, config)`` arrays (see :mod:`ftac.scfnn`; ignored without networks).
     """
+    a = cfg[_FAV]
+    if a < 1.0:
+        if state[_STARTED] == 0.0:
+            state[_VF] = airspeed_mps
+        else:
+            v_pred = state[_VF] + cfg[_DT] * state[_VDP]
+            v_f = v_pred + a * (airspeed_mps - v_pred)
+            state[_VF] = v_f if math.isfinite(v_f) else airspeed_mps
+        airspeed_mps = state[_VF]
     q_d, q_d_dot = pitch_rate_command(
         theta_rad, q_radps, theta_cmd_rad, theta_dot_cmd_radps, theta_ddot_cmd_radps2,
         cfg[_KTH], cfg[_QLIM],
     )  # fmt: skip
     state[_QCMD] = q_d
     mu = cfg[_MU]
+    mu_v = cfg[_MUV]
     dq = cfg[_DQ]
     dv = cfg[_DV]
     e0 = dq * (q_radps - q_d)
@@ -278,15 +322,16 @@ def smc_begin(
         pe1 = 0.0
     if state[_STARTED] == 0.0:
         state[_I0] = -e0 / mu
-        state[_I1] = -e1 / mu
+        state[_I1] = -e1 / mu_v
         state[_STARTED] = 1.0
     state[_S0] = e0 + mu * state[_I0]
-    state[_S1] = e1 + mu * state[_I1]
+    state[_S1] = e1 + mu_v * state[_I1]
     state[_PE0] = pe0
     state[_PE1] = pe1
     g = control_affine_scalar(airspeed_mps, alpha_rad, q_radps, theta_rad, altitude_m, params)
     state[_F0] = dq * (g[0] - cfg[_BQ]) - dq * q_d_dot + mu * pe0
-    state[_F1] = dv * (g[1] - cfg[_BV]) - dv * airspeed_dot_cmd_mps2 + mu * pe1
+    state[_VDF] = g[1] - cfg[_BV]
+    state[_F1] = dv * (g[1] - cfg[_BV]) - dv * airspeed_dot_cmd_mps2 + mu_v * pe1
     for i in range(4):
         state[_G0 + i] = dq * g[2 + i]
         state[_G1 + i] = dv * g[6 + i]
@@ -336,14 +381,10 @@ def smc_finish(
     den = s_norm + cfg[_BL]
     if cfg[_SL] != 0.0:
         den += gain * dt
-    den += gain * cfg[_TAU]
-    if den > 0.0:
-        k = gain / den
-        v0 = -(f0 + k * s0)
-        v1 = -(f1 + k * s1)
-    else:
-        v0 = -f0
-        v1 = -f1
+    den0 = den + gain * cfg[_TAU]
+    den1 = den + gain * cfg[_TAUV]
+    v0 = -(f0 + gain / den0 * s0) if den0 > 0.0 else -f0
+    v1 = -(f1 + gain / den1 * s1) if den1 > 0.0 else -f1
     status = allocate_pair(
         state[_G0:_G1], state[_G1:_STATE_SIZE], v0, v1,
         alloc[_WINV], alloc[_UTRIM], alloc[_LO], alloc[_HI], u_out,
@@ -361,6 +402,13 @@ def smc_finish(
             state[_ULAST + i] = u_out[i]
         else:
             u_out[i] = state[_ULAST + i]
+    if cfg[_FAV] < 1.0:
+        acc = 0.0
+        for i in range(4):
+            acc += state[_G1 + i] * u_out[i]
+        v_dot = state[_VDF] + acc / cfg[_DV]
+        # Outside the model's domain: predict no change rather than poison the filter with NaN.
+        state[_VDP] = v_dot if math.isfinite(v_dot) else 0.0
     if nets and s_norm > cfg[_DZ]:
         scfnn_adapt(1.0, dt, z, rules1, meta1, net_cfg1)
         scfnn_adapt(rho1 + (1.0 + rho2) * f_norm + eta, dt, z, rules2, meta2, net_cfg2)
@@ -476,6 +524,15 @@ class SlidingModeController:
     sample_layer : bool
         Widen the boundary layer by ``K * dt`` (``K`` the switching gain), so the switching term
         never asks for more than cancelling ``S`` within one sample.
+    mu_airspeed : float or None
+        Manifold gain of the speed channel, 1/s (scaled units). Default
+        :data:`ENGINE_MU_AIRSPEED` (``1 / T_e``); None uses ``mu`` (the paper's scalar gain).
+    layer_time_constant_airspeed_s : float or None
+        ``tau_V`` >= 0, s: the speed channel's layer time constant. Default
+        :data:`ENGINE_TIME_CONSTANT_S`; None uses ``layer_time_constant_s``.
+    airspeed_filter_time_constant_s : float
+        Time constant >= 0, s, of the model-predicted first-order filter on the measured
+        airspeed. Default :data:`AIRSPEED_FILTER_TIME_CONSTANT_S`; 0 uses the raw measurement.
     name : str
         Controller name (as registered).
     """
@@ -498,6 +555,9 @@ class SlidingModeController:
         airspeed_scale_mps: float = 1.0,
         anti_windup: bool = True,
         sample_layer: bool = False,
+        mu_airspeed: float | None = ENGINE_MU_AIRSPEED,
+        layer_time_constant_airspeed_s: float | None = ENGINE_TIME_CONSTANT_S,
+        airspeed_filter_time_constant_s: float = AIRSPEED_FILTER_TIME_CONSTANT_S,
         name: str = "smc",
     ) -> None:
         self.name = name
@@ -516,6 +576,13 @@ class SlidingModeController:
         self.airspeed_scale_mps = float(airspeed_scale_mps)
         self.anti_windup = bool(anti_windup)
         self.sample_layer = bool(sample_layer)
+        self.mu_airspeed = None if mu_airspeed is None else float(mu_airspeed)
+        self.layer_time_constant_airspeed_s = (
+            None
+            if layer_time_constant_airspeed_s is None
+            else float(layer_time_constant_airspeed_s)
+        )
+        self.airspeed_filter_time_constant_s = float(airspeed_filter_time_constant_s)
         self._validate()
 
     def _validate(self) -> None:
@@ -535,7 +602,17 @@ class SlidingModeController:
             ("k_theta_per_s", self.k_theta_per_s > 0.0, "must be > 0"),
             ("q_scale_degps", self.q_scale_degps > 0.0, "must be > 0"),
             ("airspeed_scale_mps", self.airspeed_scale_mps > 0.0, "must be > 0"),
+            (
+                "airspeed_filter_time_constant_s",
+                self.airspeed_filter_time_constant_s >= 0.0,
+                "must be >= 0",
+            ),
         )
+        if self.mu_airspeed is not None:
+            checks += (("mu_airspeed", self.mu_airspeed > 0.0, "must be > 0"),)
+        if self.layer_time_constant_airspeed_s is not None:
+            ok = self.layer_time_constant_airspeed_s >= 0.0
+            checks += (("layer_time_constant_airspeed_s", ok, "must be >= 0"),)
         for field, ok, reason in checks:
             value = getattr(self, field)
             if not (ok and math.isfinite(value)):
@@ -552,6 +629,17 @@ class SlidingModeController:
         self.packed_params_ = pack_params(self.params)
         self.scale_q_ = _RAD2DEG / self.q_scale_degps  # rad/s -> scaled
         self.scale_v_ = 1.0 / self.airspeed_scale_mps  # m/s -> scaled
+        # None: the speed channel shares the pitch channel's value (the paper's scalar mu).
+        self.mu_airspeed_ = self.mu if self.mu_airspeed is None else self.mu_airspeed
+        self.tau_airspeed_s_ = (
+            self.layer_time_constant_s
+            if self.layer_time_constant_airspeed_s is None
+            else self.layer_time_constant_airspeed_s
+        )
+        # One-step gain of the airspeed filter; 1 (time constant 0) bypasses it.
+        self.airspeed_filter_gain_ = self.dt_s / (self.airspeed_filter_time_constant_s + self.dt_s)
+        self.airspeed_filtered_mps_: float | None = None
+        self.airspeed_dot_predicted_mps2_ = 0.0
         self.integral_ = [0.0, 0.0]
         self.started_ = False
         self.t0_s_ = float(t0_s)
@@ -610,6 +698,9 @@ class SlidingModeController:
         cfg[_TAU] = self.layer_time_constant_s
         cfg[_BQ], cfg[_BV] = self.trim_bias_
         cfg[_AWSHARE] = _AW_SHARE
+        cfg[_MUV] = self.mu_airspeed_
+        cfg[_TAUV] = self.tau_airspeed_s_
+        cfg[_FAV] = self.airspeed_filter_gain_
         self.kernel_config_ = cfg
         state = np.zeros(_STATE_SIZE)
         state[_ULAST : _ULAST + 4] = self.u_trim_
@@ -664,12 +755,14 @@ class SlidingModeController:
             return self.step_into(t_s, measurement, command, self.kernel_diag_).copy()
         m = measurement
         mu = self.mu
+        mu_v = self.mu_airspeed_
         dq = self.scale_q_
         dv = self.scale_v_
+        airspeed_mps = self._airspeed_filtered(m.airspeed_mps)
         q_d, q_d_dot = self.pitch_loop_.q_command(m.theta_rad, m.q_radps, command)
         self.q_cmd_radps_ = q_d
         e0 = dq * (m.q_radps - q_d)
-        e1 = dv * (m.airspeed_mps - command.airspeed_mps)
+        e1 = dv * (airspeed_mps - command.airspeed_mps)
 
         ne = math.hypot(e0, e1)
         if ne > 1e-12:
@@ -681,20 +774,20 @@ class SlidingModeController:
         integral = self.integral_
         if not self.started_:
             integral[0] = -e0 / mu
-            integral[1] = -e1 / mu
+            integral[1] = -e1 / mu_v
             self.started_ = True
         s0 = e0 + mu * integral[0]
-        s1 = e1 + mu * integral[1]
+        s1 = e1 + mu_v * integral[1]
 
         (f_q, f_v, g_q_ie, g_q_oe, g_q_s, g_q_t, g_v_ie, g_v_oe, g_v_s, g_v_t) = (
             control_affine_scalar(
-                m.airspeed_mps, m.alpha_rad, m.q_radps, m.theta_rad, m.altitude_m,
+                airspeed_mps, m.alpha_rad, m.q_radps, m.theta_rad, m.altitude_m,
                 self.packed_params_,
             )
         )  # fmt: skip
         bias_q, bias_v = self.trim_bias_
         f0 = dq * (f_q - bias_q) - dq * q_d_dot + mu * pe0
-        f1 = dv * (f_v - bias_v) - dv * command.airspeed_dot_mps2 + mu * pe1
+        f1 = dv * (f_v - bias_v) - dv * command.airspeed_dot_mps2 + mu_v * pe1
         f_norm = math.hypot(f0, f1)
 
         rho1, rho2 = self.estimator.estimate(e0, e1)
@@ -703,14 +796,10 @@ class SlidingModeController:
         den = s_norm + self.boundary_layer
         if self.sample_layer:
             den += gain * self.dt_s
-        den += gain * self.layer_time_constant_s
-        if den > 0.0:
-            k = gain / den
-            v0 = -(f0 + k * s0)
-            v1 = -(f1 + k * s1)
-        else:
-            v0 = -f0
-            v1 = -f1
+        den0 = den + gain * self.layer_time_constant_s
+        den1 = den + gain * self.tau_airspeed_s_
+        v0 = -(f0 + gain / den0 * s0) if den0 > 0.0 else -f0
+        v1 = -(f1 + gain / den1 * s1) if den1 > 0.0 else -f1
         row0 = [dq * g_q_ie, dq * g_q_oe, dq * g_q_s, dq * g_q_t]
         row1 = [dv * g_v_ie, dv * g_v_oe, dv * g_v_s, dv * g_v_t]
         try:
@@ -723,6 +812,12 @@ class SlidingModeController:
             u = self.u_last_
         else:
             self.u_last_ = u
+        if self.airspeed_filter_gain_ < 1.0:
+            acc = 0.0
+            for i in range(4):
+                acc += row1[i] * u[i]
+            v_dot = f_v - bias_v + acc / dv
+            self.airspeed_dot_predicted_mps2_ = v_dot if math.isfinite(v_dot) else 0.0
         self.estimator.adapt(s_norm > self.dead_zone, f_norm, self.eta, self.dt_s)
 
         hold0 = hold1 = False
@@ -742,6 +837,19 @@ class SlidingModeController:
         self.s_norm_ = s_norm
         self.f_norm_ = f_norm
         return np.array(u)
+
+    def _airspeed_filtered(self, airspeed_mps: float) -> float:
+        """The measured airspeed through the model-predicted low-pass (m/s)."""
+        a = self.airspeed_filter_gain_
+        if not a < 1.0:
+            return airspeed_mps
+        if self.airspeed_filtered_mps_ is None:
+            self.airspeed_filtered_mps_ = airspeed_mps
+        else:
+            v_pred = self.airspeed_filtered_mps_ + self.dt_s * self.airspeed_dot_predicted_mps2_
+            v_f = v_pred + a * (airspeed_mps - v_pred)
+            self.airspeed_filtered_mps_ = v_f if math.isfinite(v_f) else airspeed_mps
+        return self.airspeed_filtered_mps_
 
     def diagnostics(self) -> dict[str, float]:
         """Values of :data:`ftac.controller.DIAGNOSTIC_NAMES` after the last step."""
@@ -778,4 +886,7 @@ class SlidingModeController:
             "airspeed_scale_mps": self.airspeed_scale_mps,
             "anti_windup": self.anti_windup,
             "sample_layer": self.sample_layer,
+            "mu_airspeed": self.mu_airspeed,
+            "layer_time_constant_airspeed_s": self.layer_time_constant_airspeed_s,
+            "airspeed_filter_time_constant_s": self.airspeed_filter_time_constant_s,
         }

@@ -113,3 +113,14 @@ def test_deterministic_and_instances_share_nothing(name, trim):
     np.testing.assert_array_equal(_drive(a, trim, n=150, dq=0.02), ua)
     if name != "fixed_smc":
         assert a.estimator.rho1 is not b.estimator.rho1
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_speed_channel_options_reach_the_core(name):
+    opts = {"mu_airspeed": 2.0, "layer_time_constant_airspeed_s": 0.5,
+            "airspeed_filter_time_constant_s": 0.1}  # fmt: skip
+    params = make_controller(name, dt_s=0.01, **opts).get_params()
+    assert {k: params[k] for k in opts} == opts
+    paper = make_controller(name, dt_s=0.01, mu_airspeed=None,
+                            layer_time_constant_airspeed_s=None)  # fmt: skip
+    assert paper.get_params()["mu_airspeed"] is None

@@ -48,8 +48,8 @@ REFERENCE_STRIDE = 10  # rows kept: 0, 10, 20, ... and the last (keeps the files
 # an engine loss, so every fault path of the plant is covered. Every case is checked not to be
 # chaotic: a 1e-12 m/s change of the initial airspeed moves no logged value by more than 1e-10
 # (relative where large), so the 1e-9 tolerance holds across CPUs. Scenario I with SCFNN does not
-# pass that check (a rule is created one sample earlier or later: rho1_hat moves by 7e-6), nor do
-# the realistic-actuator scenarios with SCFNN (the reduced plant's thrust limit cycle).
+# pass that check (a rule is created one sample earlier or later: rho1_hat moves by 2e-8), nor does
+# the fault-free step with SCFNN on realistic actuators (rho2_hat moves by 6e-8).
 CASES: tuple[tuple[str, str, str], ...] = (
     ("paper_scenario_2_scfnn", "paper_scenario_2.yaml", "scfnn"),
     ("paper_scenario_1_self_learning", "paper_scenario_1.yaml", "self_learning"),

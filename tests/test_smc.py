@@ -6,6 +6,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from aircraft.actuator_limits import limits_for
 from aircraft.b747_params import B747Params
 from aircraft.errors import FtacError
 from aircraft.reduced_model import Q, V, derivatives
@@ -91,7 +92,8 @@ def test_sliding_variable_starts_at_zero_and_grows_with_error(trim):
 
 
 def test_outside_the_model_domain_holds_the_last_command(trim):
-    ctrl = make_controller("scfnn", dt_s=0.01)
+    # without the airspeed filter, which would otherwise smooth the 0 m/s sample away
+    ctrl = make_controller("scfnn", dt_s=0.01, airspeed_filter_time_constant_s=0.0)
     ctrl.reset(trim)
     u0 = ctrl.step(0.0, _meas(trim), _hold(trim))
     u1 = ctrl.step(0.01, _meas(trim, v=0.0), _hold(trim))
@@ -107,6 +109,9 @@ def test_outside_the_model_domain_holds_the_last_command(trim):
         {"boundary_layer": -0.1},
         {"params": "b747"},
         {"layer_time_constant_s": -0.1},
+        {"mu_airspeed": 0.0},
+        {"layer_time_constant_airspeed_s": -1.0},
+        {"airspeed_filter_time_constant_s": -0.1},
     ],
 )
 def test_bad_core_options(options):
@@ -175,3 +180,103 @@ def test_only_actuators_that_matter_to_a_channel_count_for_its_anti_windup():
     elevator_at_stop = np.array([-20.0, 0.0, -1.0, 50e3])
     assert channel_saturated(pitch_row, elevator_at_stop, lower, upper, 0.1)
     assert not channel_saturated(speed_row, elevator_at_stop, lower, upper, 0.1)
+
+
+def _paper_law(**extra):
+    """Options of the paper's law: scalar mu, unit-vector switching, no airspeed filter."""
+    return dict(boundary_layer=0.0, layer_time_constant_s=0.0, mu_airspeed=None,
+                layer_time_constant_airspeed_s=None, airspeed_filter_time_constant_s=0.0,
+                **extra)  # fmt: skip
+
+
+def test_speed_channel_defaults_come_from_the_engine_lag():
+    ctrl = make_controller("fixed_smc", dt_s=0.01)
+    lag = limits_for("engine_1").time_constant_s
+    assert ctrl.mu_airspeed == pytest.approx(1.0 / lag)
+    assert ctrl.layer_time_constant_airspeed_s == pytest.approx(lag)
+    assert ctrl.airspeed_filter_time_constant_s == pytest.approx(lag / 5.0)
+
+
+def test_none_gives_the_speed_channel_the_pitch_channel_gains(trim):
+    # The paper's scalar mu and single layer: None options equal explicit copies of the pitch
+    # channel's values, to the last bit.
+    a = make_controller("fixed_smc", dt_s=0.01, mu_airspeed=None,
+                        layer_time_constant_airspeed_s=None)  # fmt: skip
+    b = make_controller("fixed_smc", dt_s=0.01, mu_airspeed=15.0,
+                        layer_time_constant_airspeed_s=0.25)  # fmt: skip
+    for c in (a, b):
+        c.reset(trim)
+    for k in range(5):
+        m = _meas(trim, q=math.radians(0.1 * k), v=trim.airspeed_mps - 0.3 * k)
+        np.testing.assert_array_equal(a.step(0.01 * k, m, _hold(trim)),
+                                      b.step(0.01 * k, m, _hold(trim)))  # fmt: skip
+
+
+def test_speed_layer_time_constant_bounds_the_thrust_demand(trim):
+    # A huge switching gain K: the speed demand for a small error stays near S_v / tau_V plus
+    # the finite-time term mu_V |e|^(r-1) e, i.e. the engines are asked for no more than their
+    # bandwidth allows.
+    ctrl = make_controller("fixed_smc", dt_s=0.01, rho1_hat=1e4, boundary_layer=0.0,
+                           airspeed_filter_time_constant_s=0.0)  # fmt: skip
+    ctrl.reset(trim)
+    ctrl.step(0.0, _meas(trim), _hold(trim))
+    dv = 0.2  # m/s below the command
+    u = ctrl.step(0.01, _meas(trim, v=trim.airspeed_mps - dv), _hold(trim))
+    s_v = ctrl.diagnostics()["s_v"]
+    assert s_v == pytest.approx(-dv, rel=1e-9)
+    bound = abs(s_v) / ctrl.layer_time_constant_airspeed_s + ctrl.mu_airspeed * dv**ctrl.r
+    accel = derivatives(trim.state, u, B747Params())[V]  # the nominal model's V_dot, m/s^2
+    assert 0.9 * bound < accel < 1.01 * bound
+    paper = make_controller("fixed_smc", dt_s=0.01, rho1_hat=1e4, **_paper_law())
+    paper.reset(trim)
+    paper.step(0.0, _meas(trim), _hold(trim))
+    u_paper = paper.step(0.01, _meas(trim, v=trim.airspeed_mps - dv), _hold(trim))
+    assert u_paper[3] == pytest.approx(120e3)
+
+
+def test_airspeed_filter_first_step_is_the_backward_euler_gain(trim):
+    # At trim the predicted V_dot is zero, so a +1 m/s jump in the measurement moves the
+    # filtered airspeed by dt / (T + dt) on the next sample: S_v = e_V there.
+    tau = 0.3
+    ctrl = make_controller("fixed_smc", dt_s=0.01, airspeed_filter_time_constant_s=tau)
+    ctrl.reset(trim)
+    ctrl.step(0.0, _meas(trim), _hold(trim))
+    ctrl.step(0.01, _meas(trim, v=trim.airspeed_mps + 1.0), _hold(trim))
+    assert ctrl.diagnostics()["s_v"] == pytest.approx(0.01 / (tau + 0.01), rel=1e-6)
+    raw = make_controller("fixed_smc", dt_s=0.01, airspeed_filter_time_constant_s=0.0)
+    raw.reset(trim)
+    raw.step(0.0, _meas(trim), _hold(trim))
+    raw.step(0.01, _meas(trim, v=trim.airspeed_mps + 1.0), _hold(trim))
+    assert raw.diagnostics()["s_v"] == pytest.approx(1.0, rel=1e-9)
+
+
+@pytest.mark.parametrize("name", ["scfnn", "fixed_smc"])
+def test_airspeed_noise_no_longer_slams_the_thrust(name, trim):
+    # The paper's Factor 3 on the airspeed alone (std 0.1 m/s) at trim: the paper's law drives
+    # the thrust command to its stops; the defaults keep it within a few kN of trim.
+    rng = np.random.default_rng(0)
+    noise = 0.1 * rng.standard_normal(300)
+    spread = {}
+    for label, opts in (("defaults", {}), ("paper", _paper_law())):
+        ctrl = make_controller(name, dt_s=0.01, **opts)
+        ctrl.reset(trim)
+        thrust = [ctrl.step(0.01 * k, _meas(trim, v=trim.airspeed_mps + n), _hold(trim))[3]
+                  for k, n in enumerate(noise)]  # fmt: skip
+        spread[label] = float(np.std(thrust))
+    assert spread["paper"] > 30e3
+    assert spread["defaults"] < 5e3
+
+
+@pytest.mark.parametrize("plain", [False, True])
+def test_airspeed_filter_recovers_from_a_non_finite_sample(plain, trim):
+    # A NaN airspeed sample must not stick in the filter: the next finite samples are used.
+    ctrl = make_controller("fixed_smc", dt_s=0.01)
+    ctrl.reset(trim)
+    if plain:
+        ctrl.kernel_ = False
+    ctrl.step(0.0, _meas(trim), _hold(trim))
+    ctrl.step(0.01, _meas(trim, v=math.nan), _hold(trim))
+    u = ctrl.step(0.02, _meas(trim), _hold(trim))
+    assert np.all(np.isfinite(u))
+    u = ctrl.step(0.03, _meas(trim), _hold(trim))
+    np.testing.assert_allclose(u, trim.controls, rtol=1e-6, atol=1e-3)
