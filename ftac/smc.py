@@ -871,6 +871,15 @@ class SlidingModeController:
         )
         return dict(zip(DIAGNOSTIC_NAMES, values, strict=True))
 
+    def fuzzy_networks(self) -> dict[str, Any]:
+        """The bound estimator's fuzzy networks by name (``rho1``, ``rho2``), for logging
+        their centres and widths (paper Figs. 7-10); empty for fixed bounds."""
+        return {
+            name: net
+            for name in ("rho1", "rho2")
+            if (net := getattr(self.estimator, name, None)) is not None
+        }
+
     def get_params(self) -> dict[str, Any]:
         """The constructor's plain parameters (the estimator's live on the estimator)."""
         return {

@@ -1,6 +1,7 @@
 """The co-simulation loop: tracking, reproducibility, departure, fault onset, long-run bounds."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,6 +18,8 @@ from cosim.scenario import (
     SensorSpec,
 )
 from ftac.controller import DIAGNOSTIC_NAMES, nan_diagnostics
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 class PitchSpeedHold:
@@ -234,3 +237,27 @@ def test_actuator_columns_cover_every_actuator():
     for a in ACTUATOR_NAMES:
         for kind in ("cmd", "pos", "fault_gain", "fault_bias", "fault_mode"):
             assert f"{kind}_{a}" in names
+
+
+def test_fuzzy_network_envelopes_are_logged_within_their_bounds():
+    """Figs. 7-10: centre and width envelopes of each network stay inside the projection box;
+    a controller without networks logs NaN there."""
+    from cosim.results import NETWORK_COLUMNS, NETWORK_NAMES
+    from cosim.scenario_file import load_scenario
+
+    scenario = load_scenario(ROOT / "scenarios" / "paper_scenario_1.yaml").with_changes(
+        duration_s=12.0
+    )
+    cols = simulate(scenario, "scfnn").columns
+    for net in NETWORK_NAMES:
+        for quantity in ("centre", "width"):
+            low, high = cols[f"{quantity}_min_{net}"], cols[f"{quantity}_max_{net}"]
+            lower, upper = cols[f"{quantity}_lower_{net}"], cols[f"{quantity}_upper_{net}"]
+            seen = np.isfinite(low)
+            assert seen[-1], f"{quantity} envelope of {net} not logged at the end"
+            assert np.all(low[seen] <= high[seen])
+            assert np.all(lower[seen] <= low[seen]) and np.all(high[seen] <= upper[seen])
+    # The SCFNN's centres move (the self-learning and FLS ones do not).
+    assert np.nanmax(cols["centre_min_rho1"]) > np.nanmin(cols["centre_min_rho1"])
+    fixed = simulate(scenario, "fixed_smc").columns
+    assert all(np.isnan(fixed[c]).all() for c in NETWORK_COLUMNS)

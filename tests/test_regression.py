@@ -68,6 +68,9 @@ class PlainEstimator:
     def __init__(self, inner) -> None:
         self._inner = inner
         self.name = inner.name
+        # The networks stay visible for logging (Figs. 7-10); only the kernel path is hidden.
+        self.rho1 = getattr(inner, "rho1", None)
+        self.rho2 = getattr(inner, "rho2", None)
 
     def reset(self, dt_s):
         self._inner.reset(dt_s)
@@ -98,6 +101,9 @@ class BasicProtocolOnly:
 
     def diagnostics(self):
         return self._inner.diagnostics()
+
+    def fuzzy_networks(self):  # a logging hook, not part of the step path under test
+        return self._inner.fuzzy_networks()
 
 
 def run_case(
