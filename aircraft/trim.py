@@ -9,6 +9,7 @@ the same equations the other way round, for mass and K_alpha at a known trim (se
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import replace
 
@@ -133,6 +134,21 @@ def trim_reduced(
     flight_path_rad = float(flight_path_rad)
     elevator_deg = float(elevator_deg)
     _check_condition(altitude_m, airspeed_mps, flight_path_rad, elevator_deg)
+    return _solve_trim(params, altitude_m, airspeed_mps, flight_path_rad, elevator_deg)
+
+
+# The trim is a pure function of frozen parameters and four floats and TrimPoint is immutable,
+# so a solved trim is kept and handed out again: every run of a scenario builds a fresh plant
+# that trims at the same condition. A failed solve raises and is not kept.
+@functools.lru_cache(maxsize=256)
+def _solve_trim(
+    params: B747Params,
+    altitude_m: float,
+    airspeed_mps: float,
+    flight_path_rad: float,
+    elevator_deg: float,
+) -> TrimPoint:
+    """:func:`trim_reduced` after the range checks (same arguments, already floats)."""
     c = pack_params(params)
 
     # Starting point: linear lift for the weight, thrust for drag and climb, stabilizer at 0.

@@ -17,10 +17,16 @@ bug: it is reported, nothing is recorded for that run (a rerun retries it) and t
 on. Every run builds its own controller and plant inside its worker (JSBSim instances do not
 pickle). Results are written by the coordinating process only, so Dask workers on other machines
 need no shared file system.
+
+Local workers (:class:`WorkerPool`) are started once per campaign, or once for several, and
+warmed before they take work: each imports the simulation code and runs a few steps of every
+(plant, controller) of the campaign, so that loading the compiled kernels is not charged to the
+first runs. Campaign runs use one BLAS thread (:func:`one_blas_thread`).
 """
 
 from __future__ import annotations
 
+import contextlib
 import io
 import json
 import math
@@ -56,11 +62,15 @@ __all__ = [
     "CampaignReport",
     "ResultStore",
     "RunTask",
+    "WorkerPool",
     "execute_run",
     "iter_outcomes",
+    "one_blas_thread",
     "require_dask",
     "run_campaign",
     "theta_error_tail",
+    "warm_up",
+    "warm_up_tasks",
 ]
 
 CAMPAIGN_YAML = "campaign.yaml"
@@ -150,9 +160,11 @@ def execute_run(task: RunTask) -> dict[str, Any]:
     -------
     dict
         ``status`` (one of :data:`STATUSES`, or ``crashed`` for an unexpected exception),
-        ``error`` (one line or None), ``metrics``, departure fields, ``wall_time_s``,
-        ``trim``, the post-fault error record ``theta_error_tail_deg`` with ``tail_from_s`` and
-        ``tail_step_s``, and ``timeseries_parquet`` (bytes, or None).
+        ``error`` (one line or None), ``metrics``, departure fields, ``wall_time_s`` and
+        ``cpu_time_s`` (this process's CPU time during the run, s: below the wall time when
+        the run had to share its core), ``trim``, the post-fault error record
+        ``theta_error_tail_deg`` with ``tail_from_s`` and ``tail_step_s``, and
+        ``timeseries_parquet`` (bytes, or None).
     """
     os.environ.setdefault("JSBSIM_DEBUG", "0")  # before the first FGFDMExec in this process
     out: dict[str, Any] = {
@@ -164,6 +176,7 @@ def execute_run(task: RunTask) -> dict[str, Any]:
         "departure_reason": None,
         "departure_time_s": None,
         "wall_time_s": None,
+        "cpu_time_s": None,
         "n_logged": 0,
         "trim": None,
         "theta_error_tail_deg": [],
@@ -172,6 +185,7 @@ def execute_run(task: RunTask) -> dict[str, Any]:
         "timeseries_parquet": None,
     }
     started = time.perf_counter()
+    cpu_started = time.process_time()
     try:
         from cosim.loop import simulate
 
@@ -200,6 +214,7 @@ def execute_run(task: RunTask) -> dict[str, Any]:
         out["error"] = " ".join(last.split())
         out["traceback"] = traceback.format_exc()
     out["wall_time_s"] = time.perf_counter() - started
+    out["cpu_time_s"] = time.process_time() - cpu_started
     return out
 
 
@@ -208,31 +223,218 @@ def execute_run(task: RunTask) -> dict[str, Any]:
 
 
 def _iter_serial(tasks: Sequence[RunTask]) -> Iterator[tuple[RunTask, dict[str, Any]]]:
+    with one_blas_thread():
+        for task in tasks:
+            yield task, execute_run(task)
+
+
+# Variables that set the thread pools of the BLAS libraries numpy and scipy load (OpenBLAS;
+# MKL or OpenMP builds). A run's matrices are a few elements wide, so extra BLAS threads buy
+# nothing and cost a great deal once the cores are shared: on the project's 2-core machine
+# with other work on it, one 30 s run took 101 ms (70 ms of CPU) with the default threads and
+# 28 ms with one, with bit-identical results. Campaign runs therefore use one BLAS thread (the
+# workers are the parallelism; dask's nanny does the same for its workers), unless the user
+# set one of these variables.
+_BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def one_blas_thread() -> Any:
+    """A context manager under which this process's BLAS libraries use one thread.
+
+    Does nothing when the environment sets :data:`_BLAS_THREAD_VARIABLES` (the user's choice
+    stands). The previous limits come back on exit.
+    """
+    if any(name in os.environ for name in _BLAS_THREAD_VARIABLES):
+        return contextlib.nullcontext()
+    from threadpoolctl import threadpool_limits
+
+    import cosim.loop  # noqa: F401  (loads numpy's and scipy's BLAS, so both are limited)
+
+    return threadpool_limits(limits=1, user_api="blas")
+
+
+# Simulated steps of a warm-up run: enough to call every compiled kernel of the loop once.
+_WARM_UP_STEPS = 3
+# How long a worker waits for the others to be ready before the pool counts as broken, s.
+_READY_TIMEOUT_S = 600.0
+
+
+def warm_up_tasks(tasks: Sequence[RunTask]) -> list[RunTask]:
+    """Short copies of ``tasks``, one per distinct (plant, controller), for warming a process.
+
+    Each copy runs a few control steps and keeps no time series, so running it imports the
+    simulation code and loads (or compiles) every numba kernel its real runs use. Their
+    outcomes are thrown away.
+
+    Parameters
+    ----------
+    tasks : sequence of RunTask
+        The runs to come.
+
+    Returns
+    -------
+    list of RunTask
+        In order of first appearance of each (plant, controller).
+    """
+    seen: set[tuple[str, str]] = set()
+    out = []
     for task in tasks:
-        yield task, execute_run(task)
+        key = (task.scenario.plant, task.controller)
+        if key in seen:
+            continue
+        seen.add(key)
+        steps_s = _WARM_UP_STEPS / task.scenario.rate_hz
+        short = task.scenario.with_changes(duration_s=steps_s)
+        out.append(
+            RunTask(
+                run_id=f"warm-up-{len(out)}", scenario=short, controller=task.controller,
+                recovery_from_s=task.recovery_from_s, keep_timeseries=False,
+            )
+        )  # fmt: skip
+    return out
+
+
+def warm_up(tasks: Sequence[RunTask]) -> float:
+    """Run the :func:`warm_up_tasks` of ``tasks`` in this process; return the seconds taken.
+
+    Parameters
+    ----------
+    tasks : sequence of RunTask
+        The runs to come (or their warm-up copies: a copy's copy is itself).
+    """
+    started = time.perf_counter()
+    for task in warm_up_tasks(tasks):
+        execute_run(task)
+    return time.perf_counter() - started
+
+
+def _init_worker(warm: Sequence[RunTask], ready: Any) -> None:
+    """Initializer of a pool worker: one BLAS thread, warm-up, then wait for the other workers."""
+    one_blas_thread().__enter__()  # for the worker's whole life
+    for task in warm:
+        execute_run(task)
+    ready.wait(_READY_TIMEOUT_S)
+
+
+def _ready() -> int:
+    return os.getpid()
+
+
+class WorkerPool:
+    """Local worker processes, started once and reused for every run given to them.
+
+    Parameters
+    ----------
+    workers : int
+        Number of worker processes (``spawn`` context: a fresh interpreter each, so no JSBSim
+        or thread state is inherited).
+    warm : sequence of RunTask, optional
+        Runs to warm each worker with before it takes work (see :func:`warm_up_tasks`).
+
+    Notes
+    -----
+    :meth:`start` spawns the workers, lets each import the simulation code and run ``warm``,
+    and returns once all of them are ready, so the start-up cost (1-2 s per worker on the
+    project's machine: interpreter, numpy/scipy/pandas/numba imports, loading the compiled
+    kernels) is paid once, in parallel, and can be timed apart from the runs. Each worker
+    runs its BLAS libraries on one thread (:func:`one_blas_thread`).
+    """
+
+    def __init__(self, workers: int, warm: Sequence[RunTask] = ()) -> None:
+        if workers < 1:
+            raise FtacError(f"--workers: must be at least 1, got {workers}")
+        self.workers = int(workers)
+        self.warm = list(warm)
+        self.start_up_s: float | None = None
+        self._pool: Any = None
+        self._ready: Any = None
+
+    def start(self) -> float:
+        """Start and warm every worker (once); return the seconds it took."""
+        if self._pool is not None:
+            return float(self.start_up_s or 0.0)
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+        from concurrent.futures.process import BrokenProcessPool
+
+        started = time.perf_counter()
+        context = multiprocessing.get_context("spawn")
+        self._ready = context.Barrier(self.workers)
+        self._pool = ProcessPoolExecutor(
+            max_workers=self.workers,
+            mp_context=context,
+            initializer=_init_worker,
+            initargs=(self.warm, self._ready),
+        )
+        # One submit per worker spawns every worker now; a worker takes work only after its
+        # initializer, which returns once all workers are warm.
+        try:
+            for fut in [self._pool.submit(_ready) for _ in range(self.workers)]:
+                fut.result()
+        except BrokenProcessPool:
+            self.close()
+            raise CampaignAborted("a worker process died while starting") from None
+        except BaseException:  # e.g. Ctrl-C while the workers start: leave none behind
+            self.close()
+            raise
+        self.start_up_s = time.perf_counter() - started
+        return self.start_up_s
+
+    def outcomes(self, tasks: Sequence[RunTask]) -> Iterator[tuple[RunTask, dict[str, Any]]]:
+        """Run ``tasks`` on the workers; yield ``(task, outcome)`` in completion order.
+
+        Parameters
+        ----------
+        tasks : sequence of RunTask
+            The runs; each outcome is what :func:`execute_run` returns.
+
+        Raises
+        ------
+        CampaignAborted
+            When a worker process dies.
+        """
+        from concurrent.futures import as_completed
+        from concurrent.futures.process import BrokenProcessPool
+
+        self.start()
+        futures = {}
+        try:
+            futures = {self._pool.submit(execute_run, t): t for t in tasks}
+            for fut in as_completed(futures):
+                yield futures[fut], fut.result()
+        except BrokenProcessPool:
+            raise CampaignAborted(
+                "a worker process died (killed, or out of memory); the runs finished so far are "
+                "kept: rerun the same command to resume"
+            ) from None
+        finally:
+            # Also on Ctrl-C or a closed generator: drop this batch's queued runs.
+            for fut in futures:
+                fut.cancel()
+
+    def close(self) -> None:
+        """Stop the workers without waiting for queued runs."""
+        if self._ready is not None:
+            self._ready.abort()  # workers still waiting for the others give up and exit
+            self._ready = None
+        if self._pool is not None:
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = None
+
+    def __enter__(self) -> WorkerPool:
+        self.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
 
 def _iter_pool(tasks: Sequence[RunTask], workers: int) -> Iterator[tuple[RunTask, dict[str, Any]]]:
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-    from concurrent.futures.process import BrokenProcessPool
-
-    # spawn: a fresh interpreter per worker, so no JSBSim or thread state is inherited.
-    context = multiprocessing.get_context("spawn")
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
-    futures = {}
+    pool = WorkerPool(min(workers, len(tasks)), warm=warm_up_tasks(tasks))
     try:
-        futures = {pool.submit(execute_run, t): t for t in tasks}
-        for fut in as_completed(futures):
-            yield futures[fut], fut.result()
-    except BrokenProcessPool:
-        raise CampaignAborted(
-            "a worker process died (killed, or out of memory); the runs finished so far are "
-            "kept: rerun the same command to resume"
-        ) from None
+        yield from pool.outcomes(tasks)
     finally:
-        # Also on Ctrl-C or a closed generator: drop queued runs, do not wait for them.
-        pool.shutdown(wait=False, cancel_futures=True)
+        pool.close()
 
 
 def require_dask() -> Any:
@@ -283,7 +485,11 @@ def _iter_dask(
 
 
 def iter_outcomes(
-    tasks: Sequence[RunTask], *, workers: int = 1, dask_address: str | None = None
+    tasks: Sequence[RunTask],
+    *,
+    workers: int = 1,
+    dask_address: str | None = None,
+    pool: WorkerPool | None = None,
 ) -> Iterator[tuple[RunTask, dict[str, Any]]]:
     """Run ``tasks`` and yield ``(task, outcome)`` as each finishes.
 
@@ -295,11 +501,16 @@ def iter_outcomes(
         (``spawn`` context). With Dask ``local``, the number of worker processes.
     dask_address : str, optional
         ``"local"`` for a :class:`dask.distributed.LocalCluster`, or a scheduler address.
+    pool : WorkerPool, optional
+        Already started workers to run on (``workers`` and ``dask_address`` are then unused);
+        the caller closes it.
     """
     if workers < 1:
         raise FtacError(f"--workers: must be at least 1, got {workers}")
     if not tasks:
         return iter(())
+    if pool is not None:
+        return pool.outcomes(tasks)
     if dask_address is not None:
         return _iter_dask(tasks, workers, dask_address)
     if workers == 1:
@@ -343,7 +554,18 @@ class ResultStore:
 
     def check(self, campaign: Campaign) -> None:
         """Refuse (before anything is written) a ``DIR`` that is a file, or a non-empty
-        directory that is not a directory of this campaign."""
+        directory that is not a directory of this campaign.
+
+        Parameters
+        ----------
+        campaign : Campaign
+            The campaign about to be written there.
+
+        Raises
+        ------
+        FtacError
+            Naming the directory and why it is refused.
+        """
         d = self.out_dir
         if d.exists() or d.is_symlink():
             if not d.is_dir():
@@ -367,7 +589,13 @@ class ResultStore:
 
     def prepare(self, campaign: Campaign) -> None:
         """Create the directory, write ``campaign.yaml`` and ``campaign.json``, and remove
-        temporary files a killed earlier invocation may have left."""
+        temporary files a killed earlier invocation may have left.
+
+        Parameters
+        ----------
+        campaign : Campaign
+            The campaign whose files are written.
+        """
         self.check(campaign)
         self.runs_dir.mkdir(parents=True, exist_ok=True)
         for folder in (self.runs_dir, self.timeseries_dir, self.out_dir):
@@ -395,7 +623,13 @@ class ResultStore:
         _write_atomic(self.out_dir / CAMPAIGN_JSON, _json_bytes(info))
 
     def read_record(self, run_id: str) -> dict[str, Any] | None:
-        """The stored record of ``run_id``, or None when missing or unreadable."""
+        """The stored record of ``run_id``, or None when missing or unreadable.
+
+        Parameters
+        ----------
+        run_id : str
+            A run id of the campaign.
+        """
         path = self.runs_dir / f"{run_id}.json"
         try:
             data = json.loads(path.read_text(encoding="utf-8"))
@@ -408,7 +642,18 @@ class ResultStore:
         return data
 
     def finished(self, run_ids: Iterable[str]) -> dict[str, dict[str, Any]]:
-        """Records of those ``run_ids`` that are complete on disk."""
+        """Records of those ``run_ids`` that are complete on disk.
+
+        Parameters
+        ----------
+        run_ids : iterable of str
+            The run ids to look for.
+
+        Returns
+        -------
+        dict
+            Run id to its record, for the complete ones only.
+        """
         present = (
             {p.stem for p in self.runs_dir.glob("*.json")} if self.runs_dir.is_dir() else set()
         )
@@ -421,7 +666,22 @@ class ResultStore:
         return out
 
     def write(self, spec: RunSpec, outcome: dict[str, Any], campaign: Campaign) -> dict[str, Any]:
-        """Record one finished run (time series first: the JSON file marks completion)."""
+        """Record one finished run (time series first: the JSON file marks completion).
+
+        Parameters
+        ----------
+        spec : RunSpec
+            The run's entry in the campaign.
+        outcome : dict
+            What :func:`execute_run` returned for it.
+        campaign : Campaign
+            The campaign (its name goes into the record).
+
+        Returns
+        -------
+        dict
+            The record as written (without the time series bytes).
+        """
         from cosim.scenario_file import scenario_to_dict
 
         blob = outcome.get("timeseries_parquet")
@@ -451,6 +711,11 @@ class ResultStore:
 
         One row per finished run, in campaign order; run files of run ids that are not in
         the campaign (an edited campaign file) are left on disk and out of the table.
+
+        Parameters
+        ----------
+        campaign : Campaign
+            The campaign whose runs make the table (see :func:`results_frame`).
         """
         records = self.finished(campaign.run_ids)
         table = results_frame(campaign, records)
@@ -574,6 +839,7 @@ def run_campaign(
     keep_timeseries: bool | None = None,
     progress: bool | None = None,
     on_record: Callable[[RunSpec, dict[str, Any]], None] | None = None,
+    pool: WorkerPool | None = None,
 ) -> CampaignReport:
     """Run every run of ``campaign`` not yet recorded in ``out_dir``; rebuild the results.
 
@@ -593,6 +859,9 @@ def run_campaign(
         Show a progress bar with ETA on stderr (default: when stderr is a terminal).
     on_record : callable, optional
         Called with ``(spec, record)`` after each run is recorded.
+    pool : WorkerPool, optional
+        Started local workers to run on instead of a pool of this call's own (``workers`` and
+        ``dask_address`` are then unused); it stays open for the caller's next campaign.
 
     Returns
     -------
@@ -632,7 +901,8 @@ def run_campaign(
         )  # fmt: skip
     started = time.perf_counter()
     try:
-        for task, outcome in iter_outcomes(tasks, workers=workers, dask_address=dask_address):
+        outcomes = iter_outcomes(tasks, workers=workers, dask_address=dask_address, pool=pool)
+        for task, outcome in outcomes:
             if outcome["status"] == _CRASHED:
                 report.crashed.append((task.run_id, str(outcome.get("error"))))
                 sys.stderr.write(

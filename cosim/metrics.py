@@ -96,7 +96,13 @@ def _float_or_none(x: float) -> float | None:
 
 
 def rms(error: np.ndarray) -> float | None:
-    """Root mean square of ``error`` (shape (n,)); None when empty or not finite."""
+    """Root mean square of ``error``; None when empty or not finite.
+
+    Parameters
+    ----------
+    error : numpy.ndarray, shape (n,)
+        Any unit; the result has the same.
+    """
     if error.size == 0:
         return None
     return _float_or_none(math.sqrt(float(np.mean(np.square(error)))))
@@ -139,7 +145,20 @@ def settling_time_s(
 
 def overshoot_pct(y: np.ndarray, start: float, target: float) -> float | None:
     """Largest excursion of ``y`` past ``target`` in the direction of the step from ``start``,
-    in percent of ``|target - start|``; 0 when ``y`` never passes the target."""
+    in percent of ``|target - start|``; 0 when ``y`` never passes the target.
+
+    Parameters
+    ----------
+    y : numpy.ndarray, shape (n,)
+        The response over the window to judge.
+    start, target : float
+        Value before the step and commanded final value, unit of ``y``.
+
+    Returns
+    -------
+    float or None
+        Percent; None for a step of zero amplitude or an empty window.
+    """
     amplitude = target - start
     if amplitude == 0.0 or y.size == 0:
         return None

@@ -9,7 +9,8 @@ samples of the continuous step response. With the prefilter off the raw referenc
 its derivatives are the segments' analytic ones (zero across a step's jump).
 
 The reference does not depend on the closed loop, so the whole profile is computed before the
-run starts and the loop only indexes it.
+run starts and the loop only indexes it. The per-sample recursion is compiled with numba where
+available (:mod:`aircraft._jit`) and gives the same bits as the plain-Python loop.
 """
 
 from __future__ import annotations
@@ -21,12 +22,19 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import expm
 
+from aircraft._jit import COMPILED, compiled
 from aircraft.errors import FtacError
 from aircraft.trim_point import TrimPoint
 from cosim.scenario import REFERENCE_TYPES, PrefilterSpec, ReferenceSegment, ReferenceSpec
 from ftac.controller import Command
 
-__all__ = ["ReferenceProfile", "build_reference", "segment_offsets"]
+__all__ = [
+    "ReferenceProfile",
+    "build_reference",
+    "prefilter_recursion",
+    "prefilter_recursion_kernel",
+    "segment_offsets",
+]
 
 _EDGE_S = 1e-9  # sample times within this of a segment edge count as past it (k*dt rounding)
 
@@ -94,27 +102,68 @@ def segment_offsets(
     return value, rate, accel
 
 
+def prefilter_recursion(
+    raw: np.ndarray, start: float, coefficients: np.ndarray, y: np.ndarray, y_dot: np.ndarray
+) -> None:
+    """The exactly discretised prefilter driven by ``raw`` (held per step), in place.
+
+    Parameters
+    ----------
+    raw : numpy.ndarray or list of float, shape (n,)
+        Raw reference at each step, the channel's unit.
+    start : float
+        Output at step 0 (the filter starts at rest there), the channel's unit.
+    coefficients : numpy.ndarray or list of float, shape (6,)
+        ``p00, p01, p10, p11, g0, g1``: the state transition ``[[p00, p01], [p10, p11]]`` and
+        input column ``[g0, g1]`` of one step (see :func:`_discretise`).
+    y, y_dot : numpy.ndarray or list of float, shape (n,)
+        Overwritten with the output (unit) and its rate (unit/s) at each step.
+    """
+    p00, p01, p10, p11 = coefficients[0], coefficients[1], coefficients[2], coefficients[3]
+    g0, g1 = coefficients[4], coefficients[5]
+    y_k = start
+    yd_k = 0.0
+    for k in range(len(raw)):
+        y[k] = y_k
+        y_dot[k] = yd_k
+        r = raw[k]
+        # Both updates from the old state (a tuple assignment), in this operation order: the
+        # references of tests/test_regression.py hold these exact bits.
+        y_k, yd_k = p00 * y_k + p01 * yd_k + g0 * r, p10 * y_k + p11 * yd_k + g1 * r
+
+
+# The per-sample recursion compiled (a Python loop costs about 0.5 us a sample).
+prefilter_recursion_kernel = compiled(prefilter_recursion)
+
+
+def _discretise(spec: PrefilterSpec, dt_s: float) -> np.ndarray:
+    """``[p00, p01, p10, p11, g0, g1]`` of the prefilter's zero-order-hold discretisation."""
+    w, z = spec.natural_frequency_radps, spec.damping
+    aug = np.zeros((3, 3))
+    aug[:2, :2] = [[0.0, 1.0], [-w * w, -2.0 * z * w]]
+    aug[:2, 2] = [0.0, w * w]
+    disc = expm(aug * dt_s)
+    return np.array([disc[0, 0], disc[0, 1], disc[1, 0], disc[1, 1], disc[0, 2], disc[1, 2]])
+
+
 def _prefilter(
-    raw: np.ndarray, start: float, spec: PrefilterSpec, dt_s: float
+    raw: np.ndarray, start: float, spec: PrefilterSpec, coefficients: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Output, rate and acceleration of the prefilter driven by ``raw`` (held per step)."""
     w, z = spec.natural_frequency_radps, spec.damping
-    a = np.array([[0.0, 1.0], [-w * w, -2.0 * z * w]])
-    b = np.array([0.0, w * w])
-    aug = np.zeros((3, 3))
-    aug[:2, :2] = a
-    aug[:2, 2] = b
-    disc = expm(aug * dt_s)
-    p00, p01, p10, p11 = disc[0, 0], disc[0, 1], disc[1, 0], disc[1, 1]
-    g0, g1 = disc[0, 2], disc[1, 2]
     n = raw.size
-    y = np.empty(n)
-    yd = np.empty(n)
-    y_k, yd_k = float(start), 0.0
-    for k, r in enumerate(raw.tolist()):
-        y[k] = y_k
-        yd[k] = yd_k
-        y_k, yd_k = p00 * y_k + p01 * yd_k + g0 * r, p10 * y_k + p11 * yd_k + g1 * r
+    if COMPILED:
+        y = np.empty(n)
+        yd = np.empty(n)
+        prefilter_recursion_kernel(
+            np.ascontiguousarray(raw, dtype=float), float(start), coefficients, y, yd
+        )
+    else:  # Python floats in lists: far faster to loop over than numpy scalars
+        y_list = [0.0] * n
+        yd_list = [0.0] * n
+        prefilter_recursion(raw.tolist(), float(start), coefficients.tolist(), y_list, yd_list)
+        y = np.array(y_list)
+        yd = np.array(yd_list)
     ydd = w * w * (raw - y) - 2.0 * z * w * yd
     return y, yd, ydd
 
@@ -136,7 +185,13 @@ class ReferenceProfile:
     airspeed_raw_mps: np.ndarray
 
     def command(self, k: int) -> Command:
-        """The :class:`~ftac.controller.Command` of step ``k``."""
+        """The :class:`~ftac.controller.Command` of step ``k``.
+
+        Parameters
+        ----------
+        k : int
+            Control step, ``0 <= k < n_steps``.
+        """
         return Command(
             theta_rad=float(self.theta_rad[k]),
             theta_dot_radps=float(self.theta_dot_radps[k]),
@@ -179,8 +234,9 @@ def build_reference(
     if pf.natural_frequency_radps > 0.0:
         if not pf.damping > 0.0:
             raise FtacError(f"{source}: reference.prefilter.damping: must be positive")
-        theta, theta_d, theta_dd = _prefilter(theta_raw, trim.theta_rad, pf, dt_s)
-        airspeed, airspeed_d, _ = _prefilter(airspeed_raw, trim.airspeed_mps, pf, dt_s)
+        coefficients = _discretise(pf, dt_s)  # one discretisation serves both channels
+        theta, theta_d, theta_dd = _prefilter(theta_raw, trim.theta_rad, pf, coefficients)
+        airspeed, airspeed_d, _ = _prefilter(airspeed_raw, trim.airspeed_mps, pf, coefficients)
     else:
         theta, theta_d, theta_dd = theta_raw, th_d * deg, th_dd * deg
         airspeed, airspeed_d = airspeed_raw, v_d

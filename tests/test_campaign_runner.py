@@ -22,8 +22,11 @@ from cosim.campaign_runner import (
     RUNS_DIR,
     TIMESERIES_DIR,
     ResultStore,
+    RunTask,
+    WorkerPool,
     require_dask,
     run_campaign,
+    warm_up_tasks,
 )
 from cosim.cli import main
 from ftac.registry import CONTROLLERS
@@ -102,6 +105,28 @@ def test_smoke_campaign_same_metrics_with_two_workers_and_dask(smoke_serial, tmp
         b = json.loads((tmp_path / "dask" / RUNS_DIR / f"{rid}.json").read_text())
         assert a["metrics"] == b["metrics"]
         assert a["theta_error_tail_deg"] == b["theta_error_tail_deg"]
+
+
+def test_a_started_pool_is_reused_and_gives_the_serial_numbers(smoke_serial, tmp_path):
+    serial = pd.read_parquet(smoke_serial / RESULTS_PARQUET)
+    campaign = load_campaign(SMOKE)
+    tasks = [RunTask(s.run_id, s.scenario, s.controller, s.recovery_from_s) for s in campaign.runs]
+    warm = warm_up_tasks(tasks)
+    # one few-step copy per (plant, controller), never a whole run
+    assert [(t.scenario.plant, t.controller) for t in warm] == [
+        ("reduced", "fixed_smc"), ("reduced", "pid")
+    ]
+    assert all(t.scenario.n_steps == 3 and not t.keep_timeseries for t in warm)
+    with WorkerPool(2, warm=warm) as pool:
+        start_up = pool.start_up_s
+        assert start_up is not None and start_up > 0.0
+        assert pool.start() == start_up  # started once, not again
+        for name in ("first", "second"):  # the same workers serve both campaigns
+            report = run_campaign(campaign, tmp_path / name, pool=pool, progress=False)
+            assert report.ran == len(campaign.runs) and not report.crashed
+            pd.testing.assert_frame_equal(_comparable(report.results), _comparable(serial))
+    with pytest.raises(FtacError, match="--workers"):
+        WorkerPool(0)
 
 
 def test_rerun_skips_finished_runs(smoke_serial):

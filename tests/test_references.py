@@ -7,7 +7,12 @@ import pytest
 
 from aircraft.errors import FtacError
 from aircraft.trim_point import TrimPoint
-from cosim.references import build_reference, segment_offsets
+from cosim.references import (
+    build_reference,
+    prefilter_recursion,
+    prefilter_recursion_kernel,
+    segment_offsets,
+)
 from cosim.scenario import PrefilterSpec, ReferenceSegment, ReferenceSpec
 
 DT = 0.01
@@ -104,3 +109,46 @@ def test_bad_segments_are_user_errors():
         )
     with pytest.raises(FtacError, match=r"reference\.airspeed\[0\]\.period_s"):
         build_reference(ReferenceSpec(airspeed=(ReferenceSegment("sine", 1.0, 1.0),)), TRIM, DT, 10)
+
+
+def test_compiled_prefilter_recursion_matches_the_python_loop_bit_for_bit():
+    # An irregular input (steps, a sine, noise) through an underdamped filter's exact
+    # discretisation; the compiled kernel (numba, when installed) must give the same bits.
+    n = 4000
+    t = np.arange(n) * 0.008
+    raw = 0.016 + 0.03 * (t > 1.0) - 0.05 * (t > 12.0) + 0.01 * np.sin(2.3 * t)
+    raw = raw + 1e-3 * np.random.default_rng(5).standard_normal(n)
+    w, zeta, dt = 2.7, 0.6, 0.008
+    wd = w * math.sqrt(1.0 - zeta * zeta)
+    e = math.exp(-zeta * w * dt)
+    c, s = math.cos(wd * dt), math.sin(wd * dt)
+    # Closed-form zero-order-hold discretisation of w^2 / (s^2 + 2 zeta w s + w^2).
+    p00 = e * (c + zeta * w / wd * s)
+    p01 = e * s / wd
+    p10 = -w * w * e * s / wd
+    p11 = e * (c - zeta * w / wd * s)
+    coefficients = np.array([p00, p01, p10, p11, 1.0 - p00, -p10])
+    y_list, yd_list = [0.0] * n, [0.0] * n
+    prefilter_recursion(raw.tolist(), 0.016, coefficients.tolist(), y_list, yd_list)
+    y, yd = np.empty(n), np.empty(n)
+    prefilter_recursion_kernel(raw, 0.016, coefficients, y, yd)
+    assert np.array_equal(y, np.array(y_list)) and np.array_equal(yd, np.array(yd_list))
+    assert y[0] == 0.016 and yd[0] == 0.0  # starts at rest
+
+
+def test_prefilter_discretisation_matches_the_closed_form():
+    zeta, w, dt = 0.6, 2.7, 0.008
+    spec = ReferenceSpec(
+        theta=(ReferenceSegment("step", 0.0, 1.0),),
+        prefilter=PrefilterSpec(natural_frequency_radps=w, damping=zeta),
+    )
+    ref = build_reference(spec, TRIM, dt, 1500)
+    # Step response of the underdamped filter, sampled exactly (the step sits on sample 0).
+    wd = w * math.sqrt(1.0 - zeta * zeta)
+    t = ref.t_s
+    env = np.exp(-zeta * w * t)
+    y = 1.0 - env * (np.cos(wd * t) + zeta * w / wd * np.sin(wd * t))
+    yd = w * w / wd * env * np.sin(wd * t)
+    amp = math.radians(1.0)
+    np.testing.assert_allclose(ref.theta_rad - TRIM.theta_rad, amp * y, atol=1e-13)
+    np.testing.assert_allclose(ref.theta_dot_radps, amp * yd, atol=1e-12)

@@ -155,3 +155,23 @@ def test_non_convergence_is_reported():
     # Without stabilizer effectiveness (K_alpha = 0) no stabilizer setting balances the moment.
     with pytest.raises(TrimError, match="did not converge"):
         trim_reduced(replace(NOMINAL, k_alpha=0.0), 7000.0, 230.0)
+
+
+def test_repeated_trim_is_the_same_answer_as_a_fresh_solve():
+    import aircraft.trim
+
+    first = trim_reduced(NOMINAL, 6500.0, 225.0, flight_path_rad=0.01)
+    again = trim_reduced(NOMINAL, 6500.0, 225.0, flight_path_rad=0.01)
+    aircraft.trim._solve_trim.cache_clear()
+    fresh = trim_reduced(NOMINAL, 6500.0, 225.0, flight_path_rad=0.01)
+    assert again == first == fresh  # every field, bit for bit
+    # Any change of parameters or condition is a different trim, never the kept one.
+    heavier = trim_reduced(replace(NOMINAL, mass_kg=NOMINAL.mass_kg * 1.01), 6500.0, 225.0,
+                           flight_path_rad=0.01)  # fmt: skip
+    faster = trim_reduced(NOMINAL, 6500.0, 226.0, flight_path_rad=0.01)
+    assert heavier.alpha_rad > first.alpha_rad
+    assert faster.alpha_rad < first.alpha_rad and faster.airspeed_mps == 226.0
+    # A failure is raised again on every call (nothing is kept of it).
+    for _ in range(2):
+        with pytest.raises(TrimError, match="did not converge"):
+            trim_reduced(replace(NOMINAL, k_alpha=0.0), 6500.0, 225.0)
