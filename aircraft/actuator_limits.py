@@ -65,5 +65,16 @@ ACTUATOR_LIMITS: dict[str, ActuatorLimits] = {
 
 
 def limits_for(name: str) -> ActuatorLimits:
-    """The limits of the actuator called ``name`` (one of ``cosim.plant.ACTUATOR_NAMES``)."""
+    """The limits of the actuator called ``name``.
+
+    Parameters
+    ----------
+    name : str
+        One of ``cosim.plant.ACTUATOR_NAMES``.
+
+    Returns
+    -------
+    ActuatorLimits
+        Position limits (deg or N), rate limit (per s) and lag time constant (s).
+    """
     return ACTUATOR_LIMITS[name]

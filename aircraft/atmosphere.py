@@ -93,7 +93,18 @@ def isa(altitude_m: float) -> tuple[float, float, float, float]:
 
 
 def density_kgpm3(altitude_m: float) -> float:
-    """ISA density in kg/m^3 at a geopotential altitude in m (checked range [-500, 20000])."""
+    """ISA density in kg/m^3 at a geopotential altitude.
+
+    Parameters
+    ----------
+    altitude_m : float
+        Geopotential altitude, m, in the checked range [-500, 20000].
+
+    Returns
+    -------
+    float
+        Density, kg/m^3.
+    """
     return isa(altitude_m)[2]
 
 
@@ -101,6 +112,16 @@ def density_core_kgpm3(altitude_m: float) -> float:
     """ISA density in kg/m^3 without the range check (the layer formulas extrapolated).
 
     For the model's inner loop: plain floats and ``math`` only, never raises.
+
+    Parameters
+    ----------
+    altitude_m : float
+        Geopotential altitude, m (not range-checked).
+
+    Returns
+    -------
+    float
+        Density, kg/m^3.
     """
     temperature_k, pressure_pa = _temperature_pressure(altitude_m)
     return pressure_pa / (R_AIR_JPKGK * temperature_k)

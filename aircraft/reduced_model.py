@@ -143,12 +143,33 @@ def pack_params(params: B747Params) -> tuple[float, ...]:
     """The parameters as a flat tuple of floats in :data:`PACKED_FIELDS` order.
 
     Pack once and pass the tuple to the scalar core in a loop.
+
+    Parameters
+    ----------
+    params : B747Params
+        The aircraft parameters.
+
+    Returns
+    -------
+    tuple of float
+        One value per name in :data:`PACKED_FIELDS`, in the units of those fields.
     """
     return tuple(float(getattr(params, name)) for name in PACKED_FIELDS)
 
 
 def pack_params_array(params: B747Params) -> np.ndarray:
-    """:func:`pack_params` as a float64 array of shape (36,), for the compiled kernels."""
+    """:func:`pack_params` as a float64 array, for the compiled kernels.
+
+    Parameters
+    ----------
+    params : B747Params
+        The aircraft parameters.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (36,), indexed as :data:`PACKED_FIELDS`.
+    """
     return np.array(pack_params(params), dtype=np.float64)
 
 

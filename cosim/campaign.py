@@ -441,11 +441,12 @@ def load_campaign(path: str | Path) -> Campaign:
         try:
             text = p.read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError):
-            text = ""
-        if not text.strip():
+            text = None  # read_scenario_dict below reports why (binary, unreadable)
+        if text is not None and not text.strip():
             raise CampaignFileError(source, "(file)", "the file is empty; a campaign is a mapping")
     else:
-        text = ""
+        text = None
+    text = text or ""
     try:
         raw = read_scenario_dict(p)
     except CampaignFileError:

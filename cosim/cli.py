@@ -7,11 +7,15 @@ arguments, missing files) print one line on stderr and exit with status 2, never
 
 from __future__ import annotations
 
+import _thread
 import argparse
 import importlib
 import os
+import signal
 import sys
-from collections.abc import Sequence
+import threading
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 
 from aircraft.errors import FtacError
 
@@ -45,20 +49,100 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``ftac`` command line.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments after ``ftac`` (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status: 0 on success, 2 for bad input, 130 on Ctrl-C, or what the subcommand returns.
+    """
     os.environ.setdefault("JSBSIM_DEBUG", "0")  # must precede the first FGFDMExec
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    command = "ftac"
     try:
-        return int(args._run(args) or 0)
+        with _ctrl_c_after_compiling():
+            # Ctrl-C can arrive while the heavy imports of build_parser run, so it is inside too.
+            parser = build_parser()
+            args = parser.parse_args(argv)
+            command = f"ftac {args.command}"
+            return int(args._run(args) or 0)
     except FtacError as exc:
-        sys.stderr.write(f"ftac {args.command}: error: {exc}\n")
+        sys.stderr.write(f"{command}: error: {_one_line(str(exc))}\n")
         return EXIT_USAGE
     except FileNotFoundError as exc:
-        sys.stderr.write(f"ftac {args.command}: error: {exc.filename or exc}: file not found\n")
+        sys.stderr.write(f"{command}: error: {exc.filename or exc}: file not found\n")
+        return EXIT_USAGE
+    except OSError as exc:
+        # Disk full, permission denied, read-only file system: the environment, not a bug.
+        where = f"{exc.filename}: " if exc.filename else ""
+        reason = exc.strerror or _one_line(str(exc))
+        sys.stderr.write(f"{command}: error: {where}{reason}\n")
         return EXIT_USAGE
     except KeyboardInterrupt:
-        sys.stderr.write(f"ftac {args.command}: interrupted\n")
+        sys.stderr.write(f"{command}: interrupted\n")
         return 130
+
+
+def _one_line(text: str) -> str:
+    return " ".join(text.split())
+
+
+@contextmanager
+def _ctrl_c_after_compiling() -> Iterator[None]:
+    """Hold a Ctrl-C that arrives while numba compiles a kernel until the compile is done.
+
+    A KeyboardInterrupt raised inside numba's code generator is either swallowed by one of its
+    ctypes callbacks (the run goes on) or leaves the generator half done (a RuntimeError
+    traceback, sometimes a crash). On the first run after an install or a change of the
+    kernels, compiling takes seconds, exactly when a user is likely to press Ctrl-C. Outside a
+    compile the interrupt is raised at once, as Python's own handler does.
+    """
+    if (
+        threading.current_thread() is not threading.main_thread()
+        or signal.getsignal(signal.SIGINT) is not signal.default_int_handler
+    ):
+        yield  # someone else handles Ctrl-C here (an embedding program, a test runner)
+        return
+    listeners: list = []
+
+    def on_sigint(signum: int, frame: object) -> None:
+        lock_module = sys.modules.get("numba.core.compiler_lock")
+        lock = getattr(lock_module, "global_compiler_lock", None)
+        if lock is None or not lock.is_locked():
+            raise KeyboardInterrupt
+        from numba.core import event
+
+        class _WhenUnlocked(event.Listener):
+            """Re-delivers the interrupt once the compiler lock is free."""
+
+            done = False
+
+            def on_start(self, evt: object) -> None:
+                pass
+
+            def on_end(self, evt: object) -> None:
+                if not self.done and not lock.is_locked():
+                    self.done = True
+                    _thread.interrupt_main()  # runs on_sigint again, outside the compiler
+
+        listener = _WhenUnlocked()
+        event.register("numba:compiler_lock", listener)
+        listeners.append((event, listener))
+        if not lock.is_locked():  # released between the check and the registration
+            listener.done = True
+            raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGINT, on_sigint)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        for event_module, listener in listeners:
+            event_module.unregister("numba:compiler_lock", listener)
 
 
 if __name__ == "__main__":

@@ -184,7 +184,13 @@ class RunData:
 
     @classmethod
     def from_result(cls, result: Any) -> RunData:
-        """From a :class:`cosim.results.RunResult`."""
+        """From a :class:`cosim.results.RunResult`.
+
+        Parameters
+        ----------
+        result : cosim.results.RunResult
+            One simulated run.
+        """
         return cls(
             controller=result.controller,
             plant=result.plant,
@@ -238,7 +244,20 @@ def _check_labels(labels: Sequence[str]) -> tuple[str, str]:
 
 
 def default_labels(plant_a: str, plant_b: str, seed_a: int, seed_b: int) -> tuple[str, str]:
-    """Column labels of two runs: the plant names, else plant and seed, else ``<plant>_a|b``."""
+    """Column labels of two runs: the plant names, else plant and seed, else ``<plant>_a|b``.
+
+    Parameters
+    ----------
+    plant_a, plant_b : str
+        The plants of the two sides.
+    seed_a, seed_b : int
+        Their seeds.
+
+    Returns
+    -------
+    tuple of str
+        Two distinct labels.
+    """
     if plant_a != plant_b:
         return plant_a, plant_b
     if seed_a != seed_b:
@@ -707,7 +726,20 @@ def read_run_dir(
 
 def scenario_mismatch(a: Scenario, b: Scenario, controllers: Sequence[str] = ()) -> str | None:
     """The first scenario field in which ``b`` differs from ``a`` (plant, seed, controller list and
-    description may differ; options only of ``controllers`` count), or None when they match."""
+    description may differ; options only of ``controllers`` count), or None when they match.
+
+    Parameters
+    ----------
+    a, b : Scenario
+        The two scenarios.
+    controllers : sequence of str
+        Controllers whose ``controller_options`` must agree.
+
+    Returns
+    -------
+    str or None
+        The dotted name of the first differing field.
+    """
     from cosim.scenario_file import scenario_to_dict
 
     da, db = scenario_to_dict(a), scenario_to_dict(b)
@@ -743,6 +775,20 @@ def read_and_compare(
 ) -> ComparisonResult:
     """Compare two ``ftac run`` directories of one scenario.
 
+    Parameters
+    ----------
+    dir_a, dir_b : str or Path
+        Directories written by ``ftac run`` (the difference is b minus a).
+    controllers : sequence of str, optional
+        Compare only these; default: every controller both directories hold.
+    labels : pair of str, optional
+        Labels of the two sides; default :func:`default_labels`.
+
+    Returns
+    -------
+    ComparisonResult
+        Aligned time series, differences and metrics side by side.
+
     Raises
     ------
     FtacError
@@ -768,7 +814,13 @@ def read_and_compare(
 
 
 def is_compare_dir(path: Path) -> bool:
-    """True when ``path`` is a directory :func:`write_comparison` wrote."""
+    """True when ``path`` is a directory :func:`write_comparison` wrote.
+
+    Parameters
+    ----------
+    path : Path
+        The directory to look at.
+    """
     return path.is_dir() and (path / COMPARE_JSON).is_file() and (path / DIFFERENCES_CSV).is_file()
 
 
@@ -796,7 +848,15 @@ def _title(result: ComparisonResult) -> str:
 
 
 def differences_markdown(result: ComparisonResult, digits: int = 4) -> str:
-    """The differences table as Markdown, notes below it."""
+    """The differences table as Markdown, notes below it.
+
+    Parameters
+    ----------
+    result : ComparisonResult
+        From :func:`run_and_compare`, :func:`read_and_compare` or :func:`compare_run_sets`.
+    digits : int
+        Significant digits of the numbers.
+    """
     table = result.differences
     lines = [f"# {_title(result)}", ""]
     lines += _grid(
@@ -815,7 +875,15 @@ def differences_markdown(result: ComparisonResult, digits: int = 4) -> str:
 
 
 def metrics_markdown(result: ComparisonResult, digits: int = 3) -> str:
-    """The side-by-side metrics as Markdown, one table per controller."""
+    """The side-by-side metrics as Markdown, one table per controller.
+
+    Parameters
+    ----------
+    result : ComparisonResult
+        From :func:`run_and_compare`, :func:`read_and_compare` or :func:`compare_run_sets`.
+    digits : int
+        Significant digits of the numbers.
+    """
     la, lb = result.labels
     lines = [f"# {_title(result)}: metrics"]
     for name in result.controllers:
@@ -834,7 +902,15 @@ def metrics_markdown(result: ComparisonResult, digits: int = 3) -> str:
 
 
 def differences_text(result: ComparisonResult, digits: int = 3) -> str:
-    """The four compared signals' differences as a fixed-width console table."""
+    """The four compared signals' differences as a fixed-width console table.
+
+    Parameters
+    ----------
+    result : ComparisonResult
+        From :func:`run_and_compare`, :func:`read_and_compare` or :func:`compare_run_sets`.
+    digits : int
+        Significant digits of the numbers.
+    """
     cols = (
         "controller",
         "signal",

@@ -140,7 +140,18 @@ def engine_path() -> str:
 
 
 def jsbsim_substeps(dt_s: float) -> int:
-    """JSBSim frames per loop step: the smallest ``k`` with ``k / dt_s >= 120 Hz``."""
+    """JSBSim frames per loop step: the smallest ``k`` with ``k / dt_s >= 120 Hz``.
+
+    Parameters
+    ----------
+    dt_s : float
+        Loop period, s.
+
+    Returns
+    -------
+    int
+        Number of JSBSim frames per loop step, at least 1.
+    """
     return max(1, math.ceil(dt_s * JSBSIM_MIN_RATE_HZ - 1e-9))
 
 
@@ -662,7 +673,18 @@ class JSBSimPlant:
         return self._require_open()
 
     def property_value(self, name: str) -> float:
-        """Value of one existing JSBSim property (for tests and diagnostics; not the hot path)."""
+        """Value of one existing JSBSim property (for tests and diagnostics; not the hot path).
+
+        Parameters
+        ----------
+        name : str
+            The property path, e.g. ``inertia/mass-slugs``; it must exist.
+
+        Returns
+        -------
+        float
+            The property's value in its own unit (JSBSim's, as the name says).
+        """
         self._require_open()
         return self._read(name)
 

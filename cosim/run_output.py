@@ -41,6 +41,7 @@ __all__ = [
     "RUN_JSON",
     "SCENARIO_YAML",
     "TIMESERIES_PARQUET",
+    "check_output_dir",
     "controller_dirs",
     "is_figures_dir",
     "is_run_dir",
@@ -63,12 +64,24 @@ _FIGURE_SUFFIXES = frozenset({".png", ".svg", ".pdf"})
 
 
 def is_run_dir(path: Path) -> bool:
-    """True when ``path`` is a directory ``ftac run`` wrote (it holds ``scenario.yaml``)."""
+    """True when ``path`` is a directory ``ftac run`` wrote (it holds ``scenario.yaml``).
+
+    Parameters
+    ----------
+    path : Path
+        The directory to look at.
+    """
     return path.is_dir() and (path / SCENARIO_YAML).is_file()
 
 
 def is_figures_dir(path: Path) -> bool:
-    """True when ``path`` is a directory holding only figure files."""
+    """True when ``path`` is a directory holding only figure files (png, svg, pdf).
+
+    Parameters
+    ----------
+    path : Path
+        The directory to look at.
+    """
     return path.is_dir() and all(
         p.is_file() and p.suffix in _FIGURE_SUFFIXES for p in path.iterdir()
     )
@@ -76,6 +89,47 @@ def is_figures_dir(path: Path) -> bool:
 
 def _is_empty_dir(path: Path) -> bool:
     return path.is_dir() and not any(path.iterdir())
+
+
+def check_output_dir(
+    final_dir: str | Path, *, replaceable: Callable[[Path], bool] = is_run_dir
+) -> Path:
+    """Check, before any work, that ``final_dir`` may be written by :func:`staged_directory`.
+
+    Parameters
+    ----------
+    final_dir : str or Path
+        The output directory a command is about to build.
+    replaceable : callable
+        Says whether an existing ``final_dir`` may be replaced (an empty directory always may).
+
+    Returns
+    -------
+    Path
+        ``final_dir`` made absolute.
+
+    Raises
+    ------
+    FtacError
+        ``final_dir`` exists and is a file, or a directory ``replaceable`` refuses, or the
+        nearest existing folder above it is a file.
+    """
+    final = Path(final_dir).absolute()
+    blocker = next((p for p in final.parents if p.exists()), None)
+    if blocker is not None and not blocker.is_dir():
+        raise FtacError(
+            f"{final_dir}: cannot create the output directory ({blocker} is a file, not a "
+            "directory)"
+        )
+    if final.exists() or final.is_symlink():
+        if not final.is_dir() or final.is_symlink():
+            raise FtacError(f"{final_dir}: output path exists and is not a directory")
+        if not (_is_empty_dir(final) or replaceable(final)):
+            raise FtacError(
+                f"{final_dir}: output directory exists and is not an earlier run; "
+                "refusing to replace it (choose another --out)"
+            )
+    return final
 
 
 @contextmanager
@@ -99,25 +153,28 @@ def staged_directory(
     Raises
     ------
     FtacError
-        ``final_dir`` exists and is a file, or a directory ``replaceable`` refuses; checked
-        before anything is written.
+        ``final_dir`` exists and is a file, or a directory ``replaceable`` refuses, or its
+        parent cannot be created or written; checked before anything is written.
     """
-    final = Path(final_dir).absolute()
-    if final.exists() or final.is_symlink():
-        if not final.is_dir() or final.is_symlink():
-            raise FtacError(f"{final_dir}: output path exists and is not a directory")
-        if not (_is_empty_dir(final) or replaceable(final)):
-            raise FtacError(
-                f"{final_dir}: output directory exists and is not an earlier run; "
-                "refusing to replace it (choose another --out)"
-            )
-    final.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{final.name}.partial-", dir=final.parent))
+    final = check_output_dir(final_dir, replaceable=replaceable)
+    created = [p for p in final.parents if not p.exists()]  # removed again if the run fails
+    try:
+        final.parent.mkdir(parents=True, exist_ok=True)
+        staging = Path(tempfile.mkdtemp(prefix=f".{final.name}.partial-", dir=final.parent))
+    except OSError as exc:
+        # A parent that is a file, a read-only or missing mount: the user's --out, not a bug.
+        reason = exc.strerror or type(exc).__name__
+        raise FtacError(f"{final_dir}: cannot create the output directory ({reason})") from None
     try:
         yield staging
         _move_into_place(staging, final)
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
+        for parent in created:  # innermost first; only the ones this call made, if still empty
+            try:
+                parent.rmdir()
+            except OSError:
+                break
         raise
 
 
@@ -138,7 +195,18 @@ def _move_into_place(staging: Path, final: Path) -> None:
 
 
 def json_safe(value: Any) -> Any:
-    """``value`` with numpy scalars made Python and non-finite floats made ``None``."""
+    """``value`` with numpy scalars made Python and non-finite floats made ``None``.
+
+    Parameters
+    ----------
+    value : object
+        Nested mappings, lists, tuples, arrays and scalars.
+
+    Returns
+    -------
+    object
+        The same structure in plain Python types that strict JSON accepts.
+    """
     if isinstance(value, Mapping):
         return {str(k): json_safe(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
@@ -153,13 +221,37 @@ def json_safe(value: Any) -> Any:
 
 
 def write_json(path: Path, data: Mapping[str, Any]) -> None:
-    """Write ``data`` as indented JSON (strict: no NaN tokens)."""
+    """Write ``data`` as indented JSON (strict: no NaN tokens).
+
+    Parameters
+    ----------
+    path : Path
+        The file to write.
+    data : mapping
+        The object; NaN and infinities are written as ``null``.
+    """
     text = json.dumps(json_safe(data), indent=2, allow_nan=False)
     path.write_text(text + "\n", encoding="utf-8")
 
 
 def read_json(path: Path) -> dict[str, Any]:
-    """Read a JSON object written by :func:`write_json`."""
+    """Read a JSON object written by :func:`write_json`.
+
+    Parameters
+    ----------
+    path : Path
+        The file to read.
+
+    Returns
+    -------
+    dict
+        The object.
+
+    Raises
+    ------
+    FtacError
+        The file is not valid JSON or not an object.
+    """
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except json.JSONDecodeError as exc:
@@ -208,7 +300,18 @@ def write_controller_result(run_dir: Path, result: Any) -> Path:
 
 def controller_dirs(run_dir: Path) -> list[Path]:
     """The per-controller subdirectories of a run directory, in the order of its comparison
-    table when there is one (else by name)."""
+    table when there is one (else by name).
+
+    Parameters
+    ----------
+    run_dir : Path
+        A directory written by ``ftac run``.
+
+    Returns
+    -------
+    list of Path
+        Each subdirectory that holds a ``timeseries.parquet``.
+    """
     found = {p.name: p for p in run_dir.iterdir() if (p / TIMESERIES_PARQUET).is_file()}
     order: list[str] = []
     csv = run_dir / COMPARISON_CSV
@@ -222,7 +325,23 @@ def controller_dirs(run_dir: Path) -> list[Path]:
 
 
 def read_timeseries(controller_dir: Path) -> pd.DataFrame:
-    """Read ``timeseries.parquet`` of one controller directory."""
+    """Read ``timeseries.parquet`` of one controller directory.
+
+    Parameters
+    ----------
+    controller_dir : Path
+        ``<run dir>/<controller>``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per control step, columns as :func:`cosim.results.column_names`.
+
+    Raises
+    ------
+    FtacError
+        The file is missing or not a readable parquet file.
+    """
     path = controller_dir / TIMESERIES_PARQUET
     try:
         return pd.read_parquet(path)

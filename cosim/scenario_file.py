@@ -299,7 +299,18 @@ def load_scenario(path: str | Path) -> Scenario:
 
 
 def value_kind(value: Any) -> str:
-    """How a YAML value reads in an error message: ``a number (3)``, ``a list``, ..."""
+    """How a YAML value reads in an error message: ``a number (3)``, ``a list``, ...
+
+    Parameters
+    ----------
+    value : object
+        A value read from YAML.
+
+    Returns
+    -------
+    str
+        A short description with the value where it is short.
+    """
     if value is None:
         return "nothing (null)"
     if isinstance(value, bool):
@@ -952,14 +963,33 @@ def _fault_to_dict(spec: FaultSpec) -> dict[str, Any]:
 
 
 def write_scenario_yaml(scenario: Scenario, path: str | Path) -> None:
-    """Write the resolved scenario (see :func:`scenario_to_dict`) as YAML to ``path``."""
+    """Write the resolved scenario (see :func:`scenario_to_dict`) as YAML to ``path``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario to write (every default is written out).
+    path : str or Path
+        The file to write; :func:`load_scenario` reads it back to the same scenario.
+    """
     header = f"# Resolved scenario (every default written); read from {scenario.source}\n"
     body = yaml.safe_dump(scenario_to_dict(scenario), sort_keys=False, default_flow_style=None)
     Path(path).write_text(header + body, encoding="utf-8")
 
 
 def scenario_summary(scenario: Scenario) -> str:
-    """One line describing a scenario, for ``ftac validate``."""
+    """One line describing a scenario, for ``ftac validate``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A parsed scenario.
+
+    Returns
+    -------
+    str
+        Name, duration, rate, plant, controllers, faults, uncertainty, actuators, noise, seed.
+    """
     noise = "noise on" if any(v > 0 for v in scenario.sensors.noise_std.values()) else "no noise"
     n_faults = len(scenario.faults)
     unc = f"{len(scenario.uncertainty)} perturbed parameters" if scenario.uncertainty else "nominal"

@@ -114,6 +114,9 @@ class INDIController:
         keeps integrating when an actuator does not follow its command (a gain or bias fault
         between command and position), at the price of winding a jammed surface's command up
         to its limit.
+    **unknown
+        Refused: any other keyword raises :class:`~aircraft.errors.FtacError` naming it (so a
+        misspelt option in a scenario file is an error, not silently ignored).
 
     Attributes
     ----------
@@ -193,7 +196,15 @@ class INDIController:
 
     # ------------------------------------------------------------------ Controller protocol
     def reset(self, trim: TrimPoint, t0_s: float = 0.0) -> None:
-        """Forget all state; both filters at rest on the trim values."""
+        """Forget all state; both filters at rest on the trim values.
+
+        Parameters
+        ----------
+        trim : TrimPoint
+            The plant's trimmed condition the run starts from.
+        t0_s : float
+            Time of the first step, s.
+        """
         params = self.params if self.params is not None else B747Params()
         self.params_packed_ = pack_params(params)
         self.pitch_loop_ = PitchLoop(self.k_theta_per_s, self.q_limit_radps)

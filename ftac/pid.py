@@ -77,6 +77,9 @@ class ClassicalAutopilot:
         Thrust per engine per m/s of airspeed error, N/(m/s).
     speed_integral_gain_n_per_m : float
         Thrust per engine per m/s·s of integrated airspeed error, N/m.
+    **unknown
+        Refused: any other keyword raises :class:`~aircraft.errors.FtacError` naming it (so a
+        misspelt option in a scenario file is an error, not silently ignored).
 
     Attributes
     ----------
@@ -147,7 +150,15 @@ class ClassicalAutopilot:
 
     # ------------------------------------------------------------------ Controller protocol
     def reset(self, trim: TrimPoint, t0_s: float = 0.0) -> None:
-        """Forget all state; start at ``trim`` with zero integrators and the trim stabilizer."""
+        """Forget all state; start at ``trim`` with zero integrators and the trim stabilizer.
+
+        Parameters
+        ----------
+        trim : TrimPoint
+            The plant's trimmed condition the run starts from.
+        t0_s : float
+            Time of the first step, s.
+        """
         elev = ACTUATOR_LIMITS["elevator_inner"]
         stab = ACTUATOR_LIMITS["stabilizer"]
         eng = ACTUATOR_LIMITS["engine_1"]

@@ -14,8 +14,12 @@ import argparse
 import os
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from aircraft.errors import FtacError
+
+if TYPE_CHECKING:
+    from cosim.campaign import Campaign
 
 __all__ = ["HELP", "add_arguments", "run"]
 
@@ -29,6 +33,13 @@ def _default_workers() -> int:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``ftac batch`` to ``parser``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser.
+    """
     parser.add_argument("campaign", metavar="CAMPAIGN", help="campaign YAML file")
     parser.add_argument(
         "--out", metavar="DIR", help="campaign directory (default: runs/<campaign name>)"
@@ -55,8 +66,36 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _check_out(out: Path, campaign: Campaign) -> None:
+    """Refuse a bad campaign directory before the first line of progress is printed."""
+    from cosim.campaign_runner import ResultStore
+
+    blocker = next((p for p in out.absolute().parents if p.exists()), None)
+    if blocker is not None and not blocker.is_dir():
+        raise FtacError(
+            f"{out}: cannot create the campaign directory ({blocker} is a file, not a directory)"
+        )
+    ResultStore(out).check(campaign)
+    try:  # made now so that an unwritable place is one line, before any progress is printed
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        reason = exc.strerror or type(exc).__name__
+        raise FtacError(f"{out}: cannot create the campaign directory ({reason})") from None
+
+
 def run(args: argparse.Namespace) -> int:
-    """Validate, run what is missing, rebuild results.parquet and the summary; print it."""
+    """Validate, run what is missing, rebuild results.parquet and the summary; print it.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``ftac batch``.
+
+    Returns
+    -------
+    int
+        Exit status (0, or 1 when some run crashed; bad input raises FtacError).
+    """
     from cosim.campaign import load_campaign
     from cosim.campaign_runner import require_dask, run_campaign
     from cosim.campaign_summary import write_summary
@@ -70,6 +109,7 @@ def run(args: argparse.Namespace) -> int:
             raise FtacError("--dask: give 'local' or a scheduler address")
         require_dask()
     out = Path(args.out) if args.out else Path("runs") / campaign.name
+    _check_out(out, campaign)
     backend = (
         f"Dask {'LocalCluster' if args.dask == 'local' else args.dask}"
         if args.dask

@@ -14,8 +14,16 @@ import sys
 from pathlib import Path
 
 from aircraft.errors import FtacError
-from cosim.compare import differences_text, read_and_compare, run_and_compare, write_comparison
+from aircraft.trim_point import TrimError
+from cosim.compare import (
+    differences_text,
+    is_compare_dir,
+    read_and_compare,
+    run_and_compare,
+    write_comparison,
+)
 from cosim.plant import PLANTS
+from cosim.run_output import check_output_dir
 from ftac.registry import CONTROLLERS
 
 __all__ = ["HELP", "add_arguments", "run"]
@@ -24,6 +32,13 @@ HELP = "compare a scenario on the reduced and JSBSim plants (or two run director
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``ftac compare`` to ``parser``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser.
+    """
     parser.add_argument("scenario", metavar="SCENARIO", nargs="?", help="scenario YAML file")
     parser.add_argument(
         "--runs",
@@ -65,8 +80,23 @@ def _controllers(requested: list[str] | None) -> tuple[str, ...] | None:
     return tuple(dict.fromkeys(requested))
 
 
+def _out_dir(out: str | None, name: str) -> Path:
+    return Path(out) if out else Path("runs") / f"compare_{name}"
+
+
 def run(args: argparse.Namespace) -> int:
-    """Run or read, compare, write the comparison directory, print the differences; 0 on success."""
+    """Run or read, compare, write the comparison directory, print the differences; 0 on success.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``ftac compare``.
+
+    Returns
+    -------
+    int
+        Exit status (0; bad input raises FtacError).
+    """
     if (args.scenario is None) == (args.runs is None):
         raise FtacError("give either SCENARIO or --runs DIR_A DIR_B (not both)")
     controllers = _controllers(args.controller)
@@ -94,15 +124,20 @@ def run(args: argparse.Namespace) -> int:
         if controllers is not None:
             scenario = scenario.with_changes(controllers=controllers)
         check_controller_options(scenario, raw)
-        result = run_and_compare(
-            scenario,
-            plants=plants,
-            seed=args.seed,
-            labels=args.labels,
-            progress=sys.stderr.isatty(),
-        )
+        # Refuse a bad --out before minutes of simulation, not after.
+        check_output_dir(_out_dir(args.out, scenario.name), replaceable=is_compare_dir)
+        try:
+            result = run_and_compare(
+                scenario,
+                plants=plants,
+                seed=args.seed,
+                labels=args.labels,
+                progress=sys.stderr.isatty(),
+            )
+        except TrimError as exc:  # the file's initial condition, not a bug: name the file
+            raise FtacError(f"{args.scenario}: initial: {exc}") from None
     name = result.scenario.name if result.scenario is not None else "comparison"
-    out = Path(args.out) if args.out else Path("runs") / f"compare_{name}"
+    out = _out_dir(args.out, name)
     write_comparison(result, out, figures=not args.no_figures)
     sys.stdout.write(differences_text(result))
     sys.stdout.write(f"wrote {out}\n")

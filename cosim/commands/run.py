@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 from aircraft.errors import FtacError
+from aircraft.trim_point import TrimError
 from cosim.comparison import PAPER_SCENARIO_I, comparison_table, to_markdown, to_text
 from cosim.plant import PLANTS
 from cosim.plots import draw_run_figures
@@ -36,6 +37,13 @@ HELP = "run a scenario file with its controllers and write results, table and fi
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``ftac run`` to ``parser``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser.
+    """
     parser.add_argument("file", metavar="FILE", help="scenario YAML file")
     parser.add_argument(
         "--controller",
@@ -68,7 +76,18 @@ def _controllers(requested: list[str] | None, default: tuple[str, ...]) -> tuple
 
 
 def run(args: argparse.Namespace) -> int:
-    """Simulate, write the run directory, print the comparison table; 0 on success."""
+    """Simulate, write the run directory, print the comparison table; 0 on success.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``ftac run``.
+
+    Returns
+    -------
+    int
+        Exit status (0, also when a run departs; bad input raises FtacError).
+    """
     from cosim.loop import simulate  # the runtime is only needed once the file is valid
 
     raw = read_scenario_dict(args.file)
@@ -91,7 +110,10 @@ def run(args: argparse.Namespace) -> int:
         write_scenario_yaml(resolved, staging / SCENARIO_YAML)
         rows = []
         for name in resolved.controllers:
-            result = simulate(resolved, name, progress=progress)
+            try:
+                result = simulate(resolved, name, progress=progress)
+            except TrimError as exc:  # the file's initial condition, not a bug: name the file
+                raise FtacError(f"{args.file}: initial: {exc}") from None
             write_controller_result(staging, result)
             rows.append({"controller": result.controller, "plant": result.plant, **result.metrics})
             how = (

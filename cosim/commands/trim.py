@@ -25,7 +25,13 @@ _PLANTS = ("reduced", "jsbsim")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Options of ``ftac trim``."""
+    """Add the options of ``ftac trim`` to ``parser``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser.
+    """
     parser.add_argument(
         "--plant", choices=_PLANTS, default="reduced", help="plant to trim (default: reduced)"
     )
@@ -70,10 +76,68 @@ def _check_arguments(args: argparse.Namespace) -> None:
         )
 
 
+def _trim_ranges(plant: str) -> dict[str, tuple[float, float, str]] | None:
+    """The plant's trim ranges by option, in the option's unit (None: plant not available)."""
+    from aircraft.actuator_limits import limits_for
+
+    if plant == "reduced":
+        from aircraft.reduced_model import AIRSPEED_RANGE_MPS, ALTITUDE_RANGE_M
+        from aircraft.trim import FLIGHT_PATH_RANGE_RAD
+    else:
+        try:
+            from cosim.jsbsim_plant import (
+                AIRSPEED_RANGE_MPS,
+                ALTITUDE_RANGE_M,
+                FLIGHT_PATH_RANGE_RAD,
+            )
+        except ImportError:
+            return None
+    elevator = limits_for("elevator_inner")
+    return {
+        "--altitude-m": (*ALTITUDE_RANGE_M, "m"),
+        "--airspeed-mps": (*AIRSPEED_RANGE_MPS, "m/s"),
+        "--flight-path-deg": (*(math.degrees(x) for x in FLIGHT_PATH_RANGE_RAD), "deg"),
+        "--elevator-deg": (elevator.position_min, elevator.position_max, "deg"),
+    }
+
+
+def _check_envelope(args: argparse.Namespace) -> None:
+    """Name the option (in its own unit) when the condition is outside the plant's range."""
+    ranges = _trim_ranges(args.plant)
+    if ranges is None:
+        return
+    values = {
+        "--altitude-m": args.altitude_m,
+        "--airspeed-mps": args.airspeed_mps,
+        "--flight-path-deg": args.flight_path_deg,
+        "--elevator-deg": args.elevator_deg,
+    }
+    for option, (lo, hi, unit) in ranges.items():
+        # A little slack: the limits are stored in radians and converted back here.
+        if not (lo - 1e-9 <= values[option] <= hi + 1e-9):
+            field = option.removeprefix("--").replace("-", "_")  # the FlightCondition name
+            raise FtacError(
+                f"{option} {values[option]:g}: {field} is outside the {args.plant} plant's "
+                f"trim range [{lo:g}, {hi:g}] {unit}"
+            )
+
+
 def trim_condition(plant: str, condition: FlightCondition) -> TrimPoint:
     """Trim the plant named ``plant`` (``reduced`` or ``jsbsim``) at ``condition``.
 
     The reduced plant is trimmed with the nominal parameters.
+
+    Parameters
+    ----------
+    plant : str
+        ``reduced`` or ``jsbsim``.
+    condition : FlightCondition
+        Altitude (m), true airspeed (m/s), flight path (rad) and elevator angle (deg).
+
+    Returns
+    -------
+    TrimPoint
+        Deflections in deg, thrust per engine in N.
 
     Raises
     ------
@@ -123,8 +187,20 @@ def _table(trim: TrimPoint) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Trim and print a table, or one JSON object with ``--json``. Returns the exit status."""
+    """Trim and print a table, or one JSON object with ``--json``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``ftac trim``.
+
+    Returns
+    -------
+    int
+        Exit status (0; bad input or a failed trim raises FtacError).
+    """
     _check_arguments(args)
+    _check_envelope(args)
     condition = FlightCondition(
         altitude_m=args.altitude_m,
         airspeed_mps=args.airspeed_mps,

@@ -18,11 +18,29 @@ HELP = "check a scenario or campaign file and print a one-line summary"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``ftac validate`` to ``parser``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser.
+    """
     parser.add_argument("file", metavar="FILE", help="scenario or campaign YAML file")
 
 
 def run(args: argparse.Namespace) -> int:
-    """Print ``OK <summary>`` and return 0; a bad file raises (the CLI prints it, exit 2)."""
+    """Print ``OK <summary>`` and return 0; a bad file raises (the CLI prints it, exit 2).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``ftac validate``.
+
+    Returns
+    -------
+    int
+        Exit status (0; a bad file raises FtacError).
+    """
     raw = read_scenario_dict(args.file)
     if isinstance(raw, dict) and "scenarios" in raw:  # a campaign names its base scenarios
         from cosim.campaign import load_campaign

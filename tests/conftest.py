@@ -1,0 +1,98 @@
+"""Shared test fixtures: every test must leave the process's global state as it found it.
+
+Runs share one interpreter, so a test (or the code under test) that seeds numpy's legacy global
+generator, edits ``os.environ``, changes matplotlib's ``rcParams`` or moves the working
+directory would change what later tests see. The autouse fixture below fails the test that
+does it. Tests that need such a change make it through pytest's ``monkeypatch`` (undone before
+this check runs), which is the intended way.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+
+import numpy as np
+import pytest
+
+# The project sets JSBSIM_DEBUG=0 (with setdefault) before its first JSBSim instance, on
+# purpose; setting it here first makes that a no-op, so any other change to the environment
+# shows up.
+os.environ.setdefault("JSBSIM_DEBUG", "0")
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")  # tests draw figures without a display
+except ImportError:  # pragma: no cover - matplotlib is a dependency
+    matplotlib = None
+
+# rcParams entries matplotlib itself resolves lazily on first use.
+_RC_LAZY = frozenset({"backend", "backend_fallback"})
+# pytest itself keeps the current test's name here.
+_ENV_PYTEST = "PYTEST_CURRENT_TEST"
+# Known exemption: starting a Dask LocalCluster (distributed's nanny) writes these into the
+# parent's os.environ for its workers. It is Dask's doing, not the project's; the fixture puts
+# them back as they were so they do not reach later tests, and does not fail the test.
+_ENV_DASK = frozenset(
+    {
+        "MALLOC_TRIM_THRESHOLD_",
+        "MKL_NUM_THREADS",
+        "OMP_NUM_THREADS",
+        "OPENBLAS_NUM_THREADS",
+        "PYTHONHASHSEED",
+        "__DASK_PARENT_PID",
+    }
+)
+
+
+def _rc_snapshot() -> dict[str, object]:
+    if matplotlib is None:
+        return {}
+    return {k: v for k, v in matplotlib.rcParams.items() if k not in _RC_LAZY}
+
+
+def _env_snapshot() -> dict[str, str]:
+    return {k: v for k, v in os.environ.items() if k != _ENV_PYTEST and k not in _ENV_DASK}
+
+
+def _restore_dask_env(before: dict[str, str]) -> None:
+    for key in _ENV_DASK:
+        if key in before:
+            os.environ[key] = before[key]
+        else:
+            os.environ.pop(key, None)
+
+
+def _rng_state() -> tuple:
+    # Reading the legacy global state is the point here (it is what seeding code changes).
+    name, keys, pos, has_gauss, cached = np.random.get_state()  # noqa: NPY002
+    return name, keys.tobytes(), pos, has_gauss, cached
+
+
+@pytest.fixture(autouse=True)
+def _no_global_state_change() -> Iterator[None]:
+    """Fail a test that leaves numpy's global RNG, os.environ, rcParams or the cwd changed."""
+    rng = _rng_state()
+    env = _env_snapshot()
+    dask_env = {k: os.environ[k] for k in _ENV_DASK if k in os.environ}
+    rc = _rc_snapshot()
+    cwd = os.getcwd()
+    yield
+    _restore_dask_env(dask_env)
+    problems = []
+    if _rng_state() != rng:
+        problems.append("numpy's legacy global RNG state (np.random.seed or a draw from it)")
+    now_env = _env_snapshot()
+    if now_env != env:
+        keys = sorted(set(env.items()) ^ set(now_env.items()))
+        problems.append(f"os.environ ({', '.join(sorted({k for k, _ in keys}))})")
+    now_rc = _rc_snapshot()
+    if now_rc != rc:
+        changed = sorted(k for k in set(rc) | set(now_rc) if rc.get(k) != now_rc.get(k))
+        problems.append(f"matplotlib rcParams ({', '.join(changed[:5])})")
+    if os.getcwd() != cwd:
+        problems.append(f"the working directory ({cwd} -> {os.getcwd()})")
+        os.chdir(cwd)  # so one offender does not cascade into every later test
+    if problems:
+        pytest.fail("test changed global state: " + "; ".join(problems), pytrace=False)
