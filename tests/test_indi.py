@@ -1,5 +1,5 @@
 """INDI baseline: closed-loop tracking on the nominal reduced model, signs, the increment law,
-state isolation, options and margins."""
+options and margins (reset and isolation: tests/test_controller_contract.py)."""
 
 import copy
 import math
@@ -86,34 +86,8 @@ def test_increment_meets_the_virtual_control(trim):
     np.testing.assert_allclose(g0 @ (u - trim.controls), expected, rtol=1e-9, atol=1e-12)
 
 
-def test_reset_makes_a_fresh_controller(trim):
-    used = INDIController(dt_s=DT)
-    used.reset(trim)
-    x = trim.state.copy()
-    x[3] += 0.01
-    for k in range(100):
-        used.step(k * DT, measurement(k * DT, x, trim.controls + 0.3), hold(trim))
-    used.reset(trim)
-    fresh = INDIController(dt_s=DT)
-    fresh.reset(trim)
-    np.testing.assert_array_equal(used.state_, fresh.state_)
-    m = measurement(0.0, x, trim.controls)
-    np.testing.assert_array_equal(used.step(0.0, m, hold(trim)), fresh.step(0.0, m, hold(trim)))
 
 
-def test_two_instances_share_nothing(trim):
-    a = INDIController(dt_s=DT)
-    b = INDIController(dt_s=DT)
-    a.reset(trim)
-    b.reset(trim)
-    before = b.state_.copy()
-    x = trim.state.copy()
-    x[0] += 3.0
-    for k in range(20):
-        a.step(k * DT, measurement(k * DT, x, trim.controls), hold(trim))
-    np.testing.assert_array_equal(b.state_, before)
-    assert not np.shares_memory(a.state_, b.state_)
-    assert a.allocator_ is not b.allocator_ and a.pitch_loop_ is not b.pitch_loop_
 
 
 def test_diagnostics_names(trim):

@@ -1,5 +1,6 @@
 """Classical autopilot baseline: closed-loop tracking on the nominal reduced model, signs,
-stabilizer trim, anti-windup, state isolation, options and margins."""
+stabilizer trim, anti-windup, options and margins (reset and isolation:
+tests/test_controller_contract.py)."""
 
 import math
 
@@ -100,34 +101,8 @@ def test_integrators_do_not_wind_up_at_limits(trim):
     assert c.state_[0] == 0.0 and c.state_[1] == 0.0
 
 
-def test_reset_makes_a_fresh_controller(trim):
-    used = ClassicalAutopilot(dt_s=DT)
-    used.reset(trim)
-    x = trim.state.copy()
-    x[3] += 0.01
-    x[0] += 1.0
-    for k in range(100):
-        used.step(k * DT, measurement(k * DT, x, trim.controls), hold(trim))
-    used.reset(trim)
-    fresh = ClassicalAutopilot(dt_s=DT)
-    fresh.reset(trim)
-    np.testing.assert_array_equal(used.state_, fresh.state_)
-    m = measurement(0.0, x, trim.controls)
-    np.testing.assert_array_equal(used.step(0.0, m, hold(trim)), fresh.step(0.0, m, hold(trim)))
 
 
-def test_two_instances_share_nothing(trim):
-    a = ClassicalAutopilot(dt_s=DT)
-    b = ClassicalAutopilot(dt_s=DT)
-    a.reset(trim)
-    b.reset(trim)
-    before = b.state_.copy()
-    x = trim.state.copy()
-    x[0] += 3.0
-    for k in range(20):
-        a.step(k * DT, measurement(k * DT, x, trim.controls), hold(trim))
-    np.testing.assert_array_equal(b.state_, before)
-    assert not np.shares_memory(a.state_, b.state_)
 
 
 def test_diagnostics_names(trim):
