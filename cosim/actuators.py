@@ -77,7 +77,18 @@ def expand_controller_commands(commands: np.ndarray, out: np.ndarray | None = No
 
 
 def to_controller_space(positions: np.ndarray) -> np.ndarray:
-    """Plant actuator vector (7,) to controller space (4,): surfaces, mean engine thrust."""
+    """Plant actuator vector (7,) to controller space (4,): surfaces, mean engine thrust.
+
+    Parameters
+    ----------
+    positions : numpy.ndarray, shape (7,)
+        Plant actuator values indexed by ``ACTUATOR_NAMES`` (deg for surfaces, N per engine).
+
+    Returns
+    -------
+    numpy.ndarray, shape (4,)
+        ``[elevator_inner deg, elevator_outer deg, stabilizer deg, mean thrust N per engine]``.
+    """
     return np.array([positions[0], positions[1], positions[2], float(np.mean(positions[ENGINES]))])
 
 
@@ -199,7 +210,13 @@ class ActuatorBank:
         self.positions = np.zeros(N_ACTUATORS)
 
     def reset(self, positions: np.ndarray) -> None:
-        """Place every actuator at ``positions`` (shape (7,), deg and N), at rest."""
+        """Place every actuator at ``positions``, at rest.
+
+        Parameters
+        ----------
+        positions : numpy.ndarray, shape (7,)
+            Initial positions indexed by ``ACTUATOR_NAMES`` (deg for surfaces, N per engine).
+        """
         self.positions[:] = positions
 
     def step(self, commands: np.ndarray, faults: FaultState) -> np.ndarray:

@@ -81,12 +81,41 @@ def evaluate_recovery(
 
 
 def is_recovered(status: str | None, recovery_s: float | None, within_s: float) -> bool:
-    """True for a run that ran to the end and was back in the band within ``within_s``."""
+    """True for a run that ran to the end and was back in the band within ``within_s``.
+
+    Parameters
+    ----------
+    status : str or None
+        The run's status (``ok``, ``departed``, ``failed``); None counts as not recovered.
+    recovery_s : float or None
+        Time from the first fault onset until the pitch-attitude error stayed inside the band,
+        s; None when it never did.
+    within_s : float
+        Longest recovery time that counts as recovered, s.
+
+    Returns
+    -------
+    bool
+        Whether the run counts as recovered.
+    """
     return status == "ok" and recovery_s is not None and recovery_s <= within_s + 1e-9
 
 
 def wilson_interval(successes: int, n: int) -> tuple[float, float]:
-    """95 % Wilson score interval of a success probability, in percent (NaN for n = 0)."""
+    """95 % Wilson score interval of a success probability, in percent (NaN for n = 0).
+
+    Parameters
+    ----------
+    successes : int
+        Runs that succeeded.
+    n : int
+        Runs in all.
+
+    Returns
+    -------
+    low_pct, high_pct : float
+        Ends of the interval, %, inside [0, 100].
+    """
     if n <= 0:
         return math.nan, math.nan
     p = successes / n
@@ -203,7 +232,20 @@ def envelope_table(results: pd.DataFrame, x: str, bins: int = 10) -> pd.DataFram
 
 def plot_envelope(table: pd.DataFrame, x_label: str, path: str | Path, title: str = "") -> None:
     """Success rate (%) over the swept fault magnitude, one line per controller, with the 95 %
-    interval shaded; written to ``path`` (PNG)."""
+    interval shaded; written to ``path`` (PNG).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Envelope rows with columns ``controller``, ``x_value``, ``success_rate_pct``,
+        ``ci95_low_pct`` and ``ci95_high_pct``.
+    x_label : str
+        Label of the horizontal axis (the swept field, with its unit).
+    path : str or Path
+        PNG file to write.
+    title : str
+        Figure title; empty for none.
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -244,7 +286,18 @@ def _fmt(value: Any) -> str:
 
 
 def table_markdown(table: pd.DataFrame) -> str:
-    """A DataFrame as a GitHub-flavoured Markdown table."""
+    """A DataFrame as a GitHub-flavoured Markdown table.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Rows to render (index dropped); floats to 3 significant digits, missing values ``-``.
+
+    Returns
+    -------
+    str
+        The table, one line per row, ending in a newline.
+    """
     head = "| " + " | ".join(str(c) for c in table.columns) + " |"
     rule = "|" + "|".join("---" for _ in table.columns) + "|"
     body = ["| " + " | ".join(_fmt(v) for v in row) + " |" for row in table.itertuples(index=False)]
@@ -252,7 +305,18 @@ def table_markdown(table: pd.DataFrame) -> str:
 
 
 def table_text(table: pd.DataFrame) -> str:
-    """A DataFrame as aligned plain text, for the terminal."""
+    """A DataFrame as aligned plain text, for the terminal.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Rows to render (index dropped), cells formatted as in :func:`table_markdown`.
+
+    Returns
+    -------
+    str
+        Right-aligned columns, one line per row, ending in a newline.
+    """
     cells = [[str(c) for c in table.columns]]
     cells += [[_fmt(v) for v in row] for row in table.itertuples(index=False)]
     widths = [max(len(r[j]) for r in cells) for j in range(len(cells[0]))]

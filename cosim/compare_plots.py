@@ -87,7 +87,18 @@ def _overlay(
 
 
 def build_comparison_figures(result: ComparisonResult) -> dict[str, Figure]:
-    """Every figure of ``result``: file name -> figure (three per controller, see module doc)."""
+    """Every figure of ``result``: file name -> figure (three per controller, see module doc).
+
+    Parameters
+    ----------
+    result : ComparisonResult
+        Two runs of one scenario, aligned per controller.
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure
+        PNG file name -> figure.
+    """
     labels = result.labels
     onsets = sorted({f.onset_s for f in result.scenario.faults}) if result.scenario else []
     scen = f"{result.scenario.name}, " if result.scenario is not None else ""
@@ -133,6 +144,13 @@ def build_comparison_figures(result: ComparisonResult) -> dict[str, Figure]:
 
 def draw_comparison_figures(result: ComparisonResult, out_dir: str | Path) -> list[Path]:
     """Save :func:`build_comparison_figures` as PNG files in ``out_dir`` (which must exist).
+
+    Parameters
+    ----------
+    result : ComparisonResult
+        Two runs of one scenario, aligned per controller.
+    out_dir : str or Path
+        Existing directory the files are written to.
 
     Returns
     -------

@@ -70,7 +70,21 @@ def comparison_table(metrics: Sequence[Mapping[str, Any]]) -> pd.DataFrame:
 
 
 def format_value(value: Any, digits: int = 3) -> str:
-    """A table cell: floats to ``digits`` decimals, missing values as ``-``."""
+    """A table cell: floats to ``digits`` decimals, missing values as ``-``.
+
+    Parameters
+    ----------
+    value : Any
+        The cell's value; None and NaN are missing, booleans become ``yes`` or ``no``.
+    digits : int
+        Decimals of a float; floats of magnitude ``10**(6 - digits)`` or more use 4 significant
+        digits instead.
+
+    Returns
+    -------
+    str
+        The formatted cell.
+    """
     if value is None:
         return "-"
     if isinstance(value, bool):
@@ -141,7 +155,21 @@ def to_markdown(
 
 
 def to_text(table: pd.DataFrame, *, digits: int = 3) -> str:
-    """The leading columns as a fixed-width text table (for the console)."""
+    """The leading columns as a fixed-width text table (for the console).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A comparison table (:func:`comparison_table`); only :data:`LEADING_COLUMNS` present in
+        it are shown.
+    digits : int
+        Decimals of float cells (see :func:`format_value`).
+
+    Returns
+    -------
+    str
+        The table, one line per row, ending in a newline.
+    """
     lead = _leading(table)
     cells = [[format_value(r[c], digits) for c in lead] for r in table.to_dict("records")]
     widths = [max(len(h), *(len(row[i]) for row in cells)) for i, h in enumerate(lead)]

@@ -38,7 +38,18 @@ class DepartureMonitor:
         self._h_min, self._h_max = limits.altitude_min_m, limits.altitude_max_m
 
     def check(self, out: PlantOutput) -> str | None:
-        """The reason ``out`` is a departure (one line), or None while inside the limits."""
+        """The reason ``out`` is a departure (one line), or None while inside the limits.
+
+        Parameters
+        ----------
+        out : PlantOutput
+            The plant's state after a step.
+
+        Returns
+        -------
+        str or None
+            One line naming the limit exceeded (or a non-finite state), or None.
+        """
         v, alpha, q, theta, h, phi = (
             out.airspeed_mps,
             out.alpha_rad,

@@ -197,7 +197,18 @@ class FaultSchedule:
         return self._state
 
     def active_mask(self, t_s: float) -> np.ndarray:
-        """Boolean (7,): actuators with a fault active at ``t_s``."""
+        """Boolean (7,): actuators with a fault active at ``t_s``.
+
+        Parameters
+        ----------
+        t_s : float
+            Simulation time, s.
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (7,)
+            True for each actuator (``ACTUATOR_NAMES`` order) with a fault active at ``t_s``.
+        """
         mask = np.zeros(N_ACTUATORS, dtype=bool)
         for f, a in zip(self.faults, self._index, strict=True):
             if f.onset_s <= t_s and (f.end_s is None or t_s < f.end_s):

@@ -127,6 +127,25 @@ def run_loop(
     """The loop itself, on a built controller and plant (``scenario.seed`` seeds the run).
 
     See :func:`simulate`; this entry point lets a caller supply its own plant instance.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        What to run; its ``plant`` and ``controller`` names are not used here.
+    controller : Controller
+        A built controller with ``dt_s`` equal to the scenario's; reset here.
+    plant : Plant
+        A built plant with ``dt_s`` equal to the scenario's; reset here at the scenario's
+        initial condition.
+    controller_name : str
+        Name recorded in the result.
+    progress : bool
+        Show a progress bar on stderr (only when it is a terminal).
+
+    Returns
+    -------
+    RunResult
+        Time series, metrics and departure record.
     """
     if not scenario.rate_hz > 0.0 or not scenario.duration_s > 0.0:
         raise FtacError(f"{scenario.source}: duration_s and rate_hz must be positive")

@@ -125,12 +125,35 @@ class Plant(Protocol):
         """Trim at ``condition``, set the state there with healthy actuators, time to 0.
 
         Raises :class:`aircraft.trim_point.TrimError` when trim fails.
+
+        Parameters
+        ----------
+        condition : FlightCondition
+            Where to trim: altitude, airspeed, flight path and elevator setting.
+
+        Returns
+        -------
+        TrimPoint
+            The plant's own trim there.
         """
         ...
 
     def step(self, commands: np.ndarray, faults: FaultState) -> PlantOutput:
-        """Advance one ``dt_s`` with actuator ``commands`` (shape (7,), deg and N) under
-        ``faults``; return the true state at the end of the step."""
+        """Advance one ``dt_s`` with actuator ``commands`` under ``faults``.
+
+        Parameters
+        ----------
+        commands : numpy.ndarray, shape (7,)
+            Commanded actuator positions indexed by ``ACTUATOR_NAMES`` (deg for surfaces, N per
+            engine).
+        faults : FaultState
+            Gain, bias and mode of each actuator for this step.
+
+        Returns
+        -------
+        PlantOutput
+            The true state at the end of the step.
+        """
         ...
 
     def output(self) -> PlantOutput:
@@ -149,7 +172,20 @@ PLANTS: Mapping[str, str] = {
 
 
 def make_plant(name: str, **kwargs) -> Plant:
-    """Build the plant registered as ``name`` (see :data:`PLANTS`)."""
+    """Build the plant registered as ``name`` (see :data:`PLANTS`).
+
+    Parameters
+    ----------
+    name : str
+        Registered plant name (a key of :data:`PLANTS`).
+    **kwargs
+        Passed to the plant's constructor (``dt_s``, control period in s, among them).
+
+    Returns
+    -------
+    Plant
+        The new plant (call ``reset`` before the first step).
+    """
     try:
         target = PLANTS[name]
     except KeyError:

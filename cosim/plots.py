@@ -297,6 +297,18 @@ def draw_figures(
 ) -> list[Path]:
     """Build the figures (see :func:`build_figures`) and save each as PNG in ``out_dir``.
 
+    Parameters
+    ----------
+    series : mapping of str to pandas.DataFrame
+        Controller name -> its time series (columns of :func:`cosim.results.column_names`),
+        overlaid in this order.
+    out_dir : Path
+        Existing directory the files are written to.
+    fault_onsets : sequence of float
+        Fault onset times, s, marked on every axis.
+    title : str
+        Prefix of each figure title (the scenario name).
+
     Returns
     -------
     list of Path
@@ -311,7 +323,18 @@ def draw_figures(
 
 
 def fault_onsets_s(run_dir: Path) -> list[float]:
-    """Fault onset times, s, from ``scenario.yaml`` of a run directory (empty when absent)."""
+    """Fault onset times, s, from ``scenario.yaml`` of a run directory (empty when absent).
+
+    Parameters
+    ----------
+    run_dir : Path
+        A run's output directory.
+
+    Returns
+    -------
+    list of float
+        Onset time of each fault, s.
+    """
     return _scenario_facts(run_dir)[1]
 
 

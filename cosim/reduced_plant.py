@@ -186,6 +186,16 @@ class ReducedPlant:
     def reset(self, condition: FlightCondition) -> TrimPoint:
         """Trim the perturbed model at ``condition``; state there, healthy actuators, t = 0.
 
+        Parameters
+        ----------
+        condition : FlightCondition
+            Where to trim: altitude, airspeed, flight path and elevator setting.
+
+        Returns
+        -------
+        TrimPoint
+            The perturbed model's trim there.
+
         Raises
         ------
         aircraft.trim_point.TrimError

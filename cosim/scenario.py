@@ -154,5 +154,16 @@ class Scenario:
         return round(self.duration_s * self.rate_hz)
 
     def with_changes(self, **changes: Any) -> Scenario:
-        """A copy with some fields replaced (``plant="jsbsim"``, ``seed=3``, ...)."""
+        """A copy with some fields replaced (``plant="jsbsim"``, ``seed=3``, ...).
+
+        Parameters
+        ----------
+        **changes
+            Field name -> new value, as in :func:`dataclasses.replace`.
+
+        Returns
+        -------
+        Scenario
+            The new scenario; this one is unchanged.
+        """
         return replace(self, **changes)

@@ -68,6 +68,17 @@ def weights_from_limits(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
     """Allocation weights ``1 / (upper - lower)^2``, shape (n,), in 1/unit^2 of each actuator.
 
     Raises :class:`FtacError` when a range is empty or not finite.
+
+    Parameters
+    ----------
+    lower, upper : numpy.ndarray, shape (n,)
+        Position limits of each actuator, in its own unit (deg for surfaces, N per engine for
+        thrust).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        The weights, 1/unit^2.
     """
     span = np.asarray(upper, dtype=float) - np.asarray(lower, dtype=float)
     if span.ndim != 1 or not np.all(np.isfinite(span)) or np.any(span <= 0.0):
@@ -240,9 +251,7 @@ class Allocator:
             Clipped commands, length n. Sets :attr:`saturated_`.
         """
         out = [0.0] * len(u_pref)
-        status = allocate_pair(
-            g_row0, g_row1, v0, v1, self._winv, u_pref, self._lo, self._hi, out
-        )
+        status = allocate_pair(g_row0, g_row1, v0, v1, self._winv, u_pref, self._lo, self._hi, out)
         if status < 0:
             raise FtacError("allocation: effectiveness matrix g0 is rank deficient")
         self.saturated_ = status == 1

@@ -87,11 +87,34 @@ class Controller(Protocol):
     dt_s: float
 
     def reset(self, trim: TrimPoint, t0_s: float = 0.0) -> None:
-        """Forget everything learned; start from ``trim`` (the plant's trimmed condition)."""
+        """Forget everything learned; start from ``trim`` (the plant's trimmed condition).
+
+        Parameters
+        ----------
+        trim : TrimPoint
+            The plant's trim point (state and controls).
+        t0_s : float
+            Simulation time of the first step, s.
+        """
         ...
 
     def step(self, t_s: float, measurement: Measurement, command: Command) -> np.ndarray:
-        """Return actuator commands, shape (4,), deg and N per engine."""
+        """Return actuator commands, shape (4,), deg and N per engine.
+
+        Parameters
+        ----------
+        t_s : float
+            Simulation time, s.
+        measurement : Measurement
+            Sensed aircraft state at ``t_s``.
+        command : Command
+            Pitch-attitude and airspeed reference with derivatives at ``t_s``.
+
+        Returns
+        -------
+        numpy.ndarray, shape (4,)
+            ``[elevator_inner deg, elevator_outer deg, stabilizer deg, thrust N per engine]``.
+        """
         ...
 
     def diagnostics(self) -> dict[str, float]:

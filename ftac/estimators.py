@@ -133,7 +133,13 @@ class NetworkBounds:
         self.rho2 = rho2
 
     def reset(self, dt_s: float) -> None:
-        """Reset both networks."""
+        """Reset both networks.
+
+        Parameters
+        ----------
+        dt_s : float
+            Control period, s.
+        """
         self.rho1.reset()
         self.rho2.reset()
         self._z = np.zeros(2)
@@ -141,7 +147,19 @@ class NetworkBounds:
         self._rho2 = 0.0
 
     def estimate(self, e0: float, e1: float) -> tuple[float, float]:
-        """``(rho1_hat, rho2_hat)`` at scaled error ``(e0, e1)``."""
+        """``(rho1_hat, rho2_hat)`` at scaled error ``(e0, e1)``.
+
+        Parameters
+        ----------
+        e0, e1 : float
+            Pitch-rate and airspeed components of the scaled tracking error ``e_s``, scaled
+            units (deg/s and m/s at the default scales).
+
+        Returns
+        -------
+        rho1_hat, rho2_hat : float
+            Bound estimates: ``rho1`` in scaled acceleration units, ``rho2`` dimensionless.
+        """
         z = self._z
         z[0] = e0
         z[1] = e1
@@ -150,7 +168,19 @@ class NetworkBounds:
         return self._rho1, self._rho2
 
     def adapt(self, active: bool, f_norm: float, eta: float, dt_s: float) -> None:
-        """Eqs. 53-58: drive 1 for rho_1, ``rho1 + (1 + rho2)||F|| + eta`` for rho_2."""
+        """Eqs. 53-58: drive 1 for rho_1, ``rho1 + (1 + rho2)||F|| + eta`` for rho_2.
+
+        Parameters
+        ----------
+        active : bool
+            True while ``||S||`` is outside the dead zone.
+        f_norm : float
+            ``||F||`` of the step, scaled acceleration units.
+        eta : float
+            Reaching gain, scaled acceleration units.
+        dt_s : float
+            Control period, s.
+        """
         if not active:
             return
         self.rho1.adapt(1.0, dt_s)
@@ -167,7 +197,15 @@ class NetworkBounds:
 
 
 class FixedBounds:
-    """Constant ``rho1_hat`` (scaled acceleration) and ``rho2_hat`` (in [0, 1))."""
+    """Constant ``rho1_hat`` (scaled acceleration) and ``rho2_hat`` (in [0, 1)).
+
+    Parameters
+    ----------
+    rho1_hat : float
+        Bound on the lumped uncertainty, >= 0, scaled acceleration units.
+    rho2_hat : float
+        Bound on the relative control-effectiveness uncertainty, dimensionless, in [0, 1).
+    """
 
     def __init__(self, rho1_hat: float = 0.0, rho2_hat: float = 0.0) -> None:
         if not (math.isfinite(rho1_hat) and rho1_hat >= 0.0):
@@ -181,13 +219,44 @@ class FixedBounds:
         self.rho2_hat = float(rho2_hat)
 
     def reset(self, dt_s: float) -> None:
-        """Nothing to forget."""
+        """Nothing to forget.
+
+        Parameters
+        ----------
+        dt_s : float
+            Control period, s.
+        """
 
     def estimate(self, e0: float, e1: float) -> tuple[float, float]:
+        """The constant ``(rho1_hat, rho2_hat)``, whatever the error.
+
+        Parameters
+        ----------
+        e0, e1 : float
+            Pitch-rate and airspeed components of the scaled tracking error ``e_s``, scaled
+            units (deg/s and m/s at the default scales).
+
+        Returns
+        -------
+        rho1_hat, rho2_hat : float
+            Bound estimates: ``rho1`` in scaled acceleration units, ``rho2`` dimensionless.
+        """
         return self.rho1_hat, self.rho2_hat
 
     def adapt(self, active: bool, f_norm: float, eta: float, dt_s: float) -> None:
-        """No adaptation."""
+        """No adaptation.
+
+        Parameters
+        ----------
+        active : bool
+            True while ``||S||`` is outside the dead zone.
+        f_norm : float
+            ``||F||`` of the step, scaled acceleration units.
+        eta : float
+            Reaching gain, scaled acceleration units.
+        dt_s : float
+            Control period, s.
+        """
 
     def n_rules(self) -> tuple[int, int]:
         return 0, 0
@@ -257,7 +326,21 @@ def _controller(
 
 
 def make_scfnn_smc(*, dt_s: float, **options: Any) -> SlidingModeController:
-    """SMC with SCFNN estimators: rules, weights, centres and widths all adapt (the paper)."""
+    """SMC with SCFNN estimators: rules, weights, centres and widths all adapt (the paper).
+
+    Parameters
+    ----------
+    dt_s : float
+        Control period, s.
+    **options
+        Options of the SMC core and of the estimator (see the module docstring); an unknown
+        one raises :class:`FtacError`.
+
+    Returns
+    -------
+    SlidingModeController
+        The configured controller (call ``reset`` before the first step).
+    """
     name = "scfnn"
     smc, nets, own = _split(name, options, ("removal_window_s",))
     est = _networks(name, dt_s, nets, own, self_construct=True)
@@ -266,7 +349,21 @@ def make_scfnn_smc(*, dt_s: float, **options: Any) -> SlidingModeController:
 
 def make_self_learning_smc(*, dt_s: float, **options: Any) -> SlidingModeController:
     """SMC with self-learning estimators: rules created and removed, weights adapt, centres
-    and widths fixed."""
+    and widths fixed.
+
+    Parameters
+    ----------
+    dt_s : float
+        Control period, s.
+    **options
+        Options of the SMC core and of the estimator (see the module docstring); an unknown
+        one raises :class:`FtacError`.
+
+    Returns
+    -------
+    SlidingModeController
+        The configured controller (call ``reset`` before the first step).
+    """
     name = "self_learning"
     smc, nets, own = _split(name, options, ("removal_window_s",))
     for key in ("centre_rate", "width_rate"):
@@ -278,7 +375,21 @@ def make_self_learning_smc(*, dt_s: float, **options: Any) -> SlidingModeControl
 
 
 def make_fls_smc(*, dt_s: float, **options: Any) -> SlidingModeController:
-    """SMC with FLS estimators: a fixed grid of rules, only the weights adapt."""
+    """SMC with FLS estimators: a fixed grid of rules, only the weights adapt.
+
+    Parameters
+    ----------
+    dt_s : float
+        Control period, s.
+    **options
+        Options of the SMC core and of the estimator (see the module docstring); an unknown
+        one raises :class:`FtacError`.
+
+    Returns
+    -------
+    SlidingModeController
+        The configured controller (call ``reset`` before the first step).
+    """
     name = "fls"
     smc, nets, own = _split(name, options, ("grid_points", "grid_half_span"))
     for net in ("rho1", "rho2"):
@@ -312,7 +423,21 @@ def make_fls_smc(*, dt_s: float, **options: Any) -> SlidingModeController:
 
 
 def make_fixed_smc(*, dt_s: float, **options: Any) -> SlidingModeController:
-    """SMC with constant bound estimates ``rho1_hat`` and ``rho2_hat``."""
+    """SMC with constant bound estimates ``rho1_hat`` and ``rho2_hat``.
+
+    Parameters
+    ----------
+    dt_s : float
+        Control period, s.
+    **options
+        Options of the SMC core and of the estimator (see the module docstring); an unknown
+        one raises :class:`FtacError`.
+
+    Returns
+    -------
+    SlidingModeController
+        The configured controller (call ``reset`` before the first step).
+    """
     name = "fixed_smc"
     smc, _nets, own = _split(name, options, ("rho1_hat", "rho2_hat"), networks=False)
     return _controller(name, dt_s, FixedBounds(**own), smc)

@@ -71,7 +71,18 @@ class SecondOrderLowPass:
         self.input_gain = phi[:2, 2]  # (2,)
 
     def steady_state(self, value: np.ndarray | float) -> np.ndarray:
-        """The filter state at rest on ``value`` (shape (n,) or scalar): shape (2, n)."""
+        """The filter state at rest on ``value``.
+
+        Parameters
+        ----------
+        value : numpy.ndarray, shape (n,), or float
+            Held input, in the unit of the filtered signal.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2, n)
+            Output and its rate (zero), indexed by state row and channel.
+        """
         v = np.atleast_1d(np.asarray(value, dtype=float))
         return np.vstack([v, np.zeros_like(v)])
 
@@ -94,7 +105,20 @@ class SecondOrderLowPass:
         return self.transition @ state + np.outer(self.input_gain, v)
 
     def acceleration(self, state: np.ndarray, value: np.ndarray | float) -> np.ndarray:
-        """Second derivative of the filtered signal at ``state`` with input ``value``: (n,)."""
+        """Second derivative of the filtered signal at ``state`` with input ``value``.
+
+        Parameters
+        ----------
+        state : numpy.ndarray, shape (2, n)
+            Filter state: output and its rate per channel.
+        value : numpy.ndarray, shape (n,), or float
+            Input, in the unit of the filtered signal.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n,)
+            Output acceleration, signal unit per s^2.
+        """
         v = np.atleast_1d(np.asarray(value, dtype=float))
         wn, zeta = self.natural_frequency_radps, self.damping
         return wn**2 * (v - state[0]) - 2.0 * zeta * wn * state[1]

@@ -90,7 +90,24 @@ def linearise_plant(trim: TrimPoint, params) -> tuple[np.ndarray, np.ndarray]:
 
 
 def discretise_zoh(a: np.ndarray, b: np.ndarray, dt_s: float) -> tuple[np.ndarray, np.ndarray]:
-    """Exact zero-order-hold discretisation: ``x[k+1] = ad x[k] + bd u[k]``."""
+    """Exact zero-order-hold discretisation: ``x[k+1] = ad x[k] + bd u[k]``.
+
+    Parameters
+    ----------
+    a : numpy.ndarray, shape (n, n)
+        Continuous-time state matrix, 1/s.
+    b : numpy.ndarray, shape (n, m)
+        Continuous-time input matrix (state units per second per input unit).
+    dt_s : float
+        Sample period, s.
+
+    Returns
+    -------
+    ad : numpy.ndarray, shape (n, n)
+        Transition matrix over one sample.
+    bd : numpy.ndarray, shape (n, m)
+        Input matrix of an input held over one sample.
+    """
     n, m = b.shape
     aug = np.zeros((n + m, n + m))
     aug[:n, :n] = a
@@ -100,7 +117,18 @@ def discretise_zoh(a: np.ndarray, b: np.ndarray, dt_s: float) -> tuple[np.ndarra
 
 
 def trim_command(trim: TrimPoint) -> Command:
-    """The constant reference that holds ``trim``."""
+    """The constant reference that holds ``trim``.
+
+    Parameters
+    ----------
+    trim : TrimPoint
+        Operating point whose pitch attitude and airspeed are held.
+
+    Returns
+    -------
+    Command
+        Attitude and airspeed of ``trim`` with zero derivatives.
+    """
     return Command(
         theta_rad=trim.theta_rad,
         theta_dot_radps=0.0,
@@ -111,7 +139,21 @@ def trim_command(trim: TrimPoint) -> Command:
 
 
 def measurement_at(t_s: float, y: np.ndarray) -> Measurement:
-    """A :class:`Measurement` from the channel vector ``y`` (shape (9,), order of the module)."""
+    """A :class:`Measurement` from a measured channel vector.
+
+    Parameters
+    ----------
+    t_s : float
+        Sample time, s.
+    y : numpy.ndarray, shape (9,)
+        Measured channels in the order of the module docstring (``theta rad, q rad/s, V m/s,
+        alpha rad, h m``, then the four actuator positions in deg, deg, deg, N per engine).
+
+    Returns
+    -------
+    Measurement
+        The same values as named fields.
+    """
     return Measurement(
         t_s=t_s,
         theta_rad=float(y[0]),
@@ -138,6 +180,13 @@ def linearise_controller(
     reference held at trim: ``z[k+1] = ac z[k] + bc y[k]``, ``u[k] = cc z[k] + dc y[k]``.
     Entries of ``state_`` that stay constant and affect nothing are left out (``nz`` counts
     only the others).
+
+    Parameters
+    ----------
+    controller : Controller
+        A controller that keeps its dynamic state in the array ``state_``; it is reset here.
+    trim : TrimPoint
+        Operating point of the linearisation.
 
     Returns
     -------
@@ -214,7 +263,23 @@ class ClosedLoopLinear:
 
     @classmethod
     def build(cls, controller: Controller, trim: TrimPoint, params) -> ClosedLoopLinear:
-        """Linearise ``controller`` and the reduced model with ``params`` at ``trim``."""
+        """Linearise ``controller`` and the reduced model with ``params`` at ``trim``.
+
+        Parameters
+        ----------
+        controller : Controller
+            Controller to linearise (see :func:`linearise_controller`); its ``dt_s`` sets the
+            sample period.
+        trim : TrimPoint
+            Operating point.
+        params : B747Params
+            Reduced-model parameters.
+
+        Returns
+        -------
+        ClosedLoopLinear
+            The sampled plant and controller.
+        """
         a, b = linearise_plant(trim, params)
         ad, bd = discretise_zoh(a, b, controller.dt_s)
         ac, bc, cc, dc = linearise_controller(controller, trim)
@@ -265,7 +330,18 @@ class ClosedLoopLinear:
 
 
 def closed_loop_eigenvalues(system: ClosedLoopLinear) -> np.ndarray:
-    """Eigenvalues (z-plane) of the fully closed sampled loop; stable when all ``|z| < 1``."""
+    """Eigenvalues (z-plane) of the fully closed sampled loop; stable when all ``|z| < 1``.
+
+    Parameters
+    ----------
+    system : ClosedLoopLinear
+        Sampled plant and controller about one trim.
+
+    Returns
+    -------
+    numpy.ndarray, shape (9 + nz,)
+        Complex eigenvalues of the closed-loop transition matrix.
+    """
     return np.linalg.eigvals(system.closed_loop_matrix())
 
 
@@ -281,7 +357,21 @@ def _direction(channels: tuple[int, ...] | np.ndarray) -> np.ndarray:
 def broken_loop_unstable_poles(
     system: ClosedLoopLinear, channels: tuple[int, ...] | np.ndarray
 ) -> int:
-    """Number of poles outside the unit circle of the loop broken at ``channels``."""
+    """Number of poles outside the unit circle of the loop broken at ``channels``.
+
+    Parameters
+    ----------
+    system : ClosedLoopLinear
+        Sampled plant and controller about one trim.
+    channels : tuple of int or numpy.ndarray
+        Controller-space channel indices driven together by the injected signal (e.g.
+        ``(0, 1)``: both elevators), or a float input direction of shape (4,).
+
+    Returns
+    -------
+    int
+        Eigenvalues of the broken loop with ``|z| > 1``.
+    """
     ev = np.linalg.eigvals(system._augmented(_direction(channels))[0])
     return int(np.sum(np.abs(ev) > 1.0 + 1e-9))
 
@@ -296,6 +386,21 @@ def broken_loop(
     of shape (4,) giving an input direction (e.g. the allocation's pitch direction across the
     three surfaces; return = the command's least-squares component along it). Negative
     feedback convention: ``L = -(return / injected)``.
+
+    Parameters
+    ----------
+    system : ClosedLoopLinear
+        Sampled plant and controller about one trim.
+    channels : tuple of int or numpy.ndarray
+        Controller-space channel indices driven together by the injected signal (e.g.
+        ``(0, 1)``: both elevators), or a float input direction of shape (4,).
+    omega_radps : numpy.ndarray, shape (k,)
+        Frequencies, rad/s (up to the Nyquist frequency ``pi / dt_s``).
+
+    Returns
+    -------
+    numpy.ndarray, shape (k,)
+        Complex loop transfer ``L(e^{j w dt})`` at each frequency.
     """
     big_a, big_b, big_c = system._augmented(_direction(channels))
     n = big_a.shape[0]
@@ -336,6 +441,20 @@ def loop_margins(omega_radps: np.ndarray, loop: np.ndarray, unstable_poles: int 
 
     Crossings are located by linear interpolation between grid points, in log frequency; the
     grid must be fine enough to resolve them.
+
+    Parameters
+    ----------
+    omega_radps : numpy.ndarray, shape (k,)
+        Rising frequencies, rad/s.
+    loop : numpy.ndarray, shape (k,)
+        Complex loop transfer at those frequencies (negative-feedback convention).
+    unstable_poles : int
+        Poles of the broken loop outside the unit circle, carried into the result.
+
+    Returns
+    -------
+    LoopMargins
+        Gain, gain-reduction and phase margins with their crossover frequencies.
     """
     w = np.asarray(omega_radps, dtype=float)
     mag = np.abs(loop)
@@ -390,6 +509,21 @@ def baseline_margin_table(
     surfaces, thrust, and each surface group alone. Rows carry the :class:`LoopMargins` fields
     plus ``delay_margin_s`` (phase margin over gain-crossover frequency) and the closed loop's
     largest eigenvalue magnitude ``max_abs_z``.
+
+    Parameters
+    ----------
+    altitude_m : float
+        Trim altitude, m.
+    airspeed_mps : float
+        Trim true airspeed, m/s.
+    dt_s : float
+        Control period of both controllers, s.
+
+    Returns
+    -------
+    list of dict
+        One row per loop, keyed ``controller``, ``loop``, ``max_abs_z``, ``delay_margin_s`` and
+        the :class:`LoopMargins` fields.
     """
     from aircraft.b747_params import B747Params
     from aircraft.reduced_model import control_affine

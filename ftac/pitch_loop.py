@@ -32,7 +32,32 @@ def pitch_rate_command(
     k_theta_per_s: float,
     q_limit_radps: float,
 ) -> tuple[float, float]:
-    """Pitch-rate demand (rad/s) and its time derivative (rad/s^2); see :class:`PitchLoop`."""
+    """Pitch-rate demand (rad/s) and its time derivative (rad/s^2); see :class:`PitchLoop`.
+
+    Parameters
+    ----------
+    theta_rad : float
+        Measured pitch attitude, rad.
+    q_radps : float
+        Measured pitch rate, rad/s.
+    theta_cmd_rad : float
+        Commanded pitch attitude, rad.
+    theta_dot_cmd_radps : float
+        Its rate, rad/s (feed-forward).
+    theta_ddot_cmd_radps2 : float
+        Its second derivative, rad/s^2 (feed-forward of the demand's derivative).
+    k_theta_per_s : float
+        Attitude-loop gain, 1/s.
+    q_limit_radps : float
+        Magnitude limit of the demand, rad/s; on the limit the derivative is 0.
+
+    Returns
+    -------
+    q_cmd_radps : float
+        Pitch-rate demand, rad/s.
+    q_cmd_dot_radps2 : float
+        Its time derivative, rad/s^2.
+    """
     q_cmd = theta_dot_cmd_radps + k_theta_per_s * (theta_cmd_rad - theta_rad)
     q_cmd_dot = theta_ddot_cmd_radps2 + k_theta_per_s * (theta_dot_cmd_radps - q_radps)
     if q_cmd > q_limit_radps:
@@ -62,9 +87,7 @@ class PitchLoop:
         self.k_theta_per_s = float(k_theta_per_s)
         self.q_limit_radps = float(q_limit_radps)
 
-    def q_command(
-        self, theta_rad: float, q_radps: float, command: Command
-    ) -> tuple[float, float]:
+    def q_command(self, theta_rad: float, q_radps: float, command: Command) -> tuple[float, float]:
         """Pitch-rate demand and its time derivative.
 
         Parameters
@@ -95,6 +118,5 @@ class PitchLoop:
 
     def __repr__(self) -> str:
         return (
-            f"PitchLoop(k_theta_per_s={self.k_theta_per_s!r}, "
-            f"q_limit_radps={self.q_limit_radps!r})"
+            f"PitchLoop(k_theta_per_s={self.k_theta_per_s!r}, q_limit_radps={self.q_limit_radps!r})"
         )

@@ -24,8 +24,20 @@ CONTROLLERS: Mapping[str, str] = {
 def make_controller(name: str, *, dt_s: float, **options: Any) -> Controller:
     """Build the controller registered as ``name``.
 
-    ``dt_s`` is the control period in seconds; ``options`` are the controller's own constructor
-    parameters (its nominal model parameters default to :class:`aircraft.b747_params.B747Params`).
+    Parameters
+    ----------
+    name : str
+        Registered controller name (a key of ``CONTROLLERS``).
+    dt_s : float
+        Control period, s.
+    **options
+        The controller's own constructor parameters (its nominal model parameters default to
+        :class:`aircraft.b747_params.B747Params`).
+
+    Returns
+    -------
+    Controller
+        The new controller (call ``reset`` before the first step).
     """
     try:
         target = CONTROLLERS[name]

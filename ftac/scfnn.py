@@ -189,7 +189,22 @@ def scfnn_distances(z: np.ndarray, rules: np.ndarray, meta: np.ndarray, cfg: np.
 
 def scfnn_output(rules: np.ndarray, meta: np.ndarray, cfg: np.ndarray) -> float:
     """Second half of an estimate: ``W^T phi`` clipped to ``[0, output_max]`` (Eq. 27), stored
-    in ``meta``; the phi row must hold the firing strengths."""
+    in ``meta``; the phi row must hold the firing strengths.
+
+    Parameters
+    ----------
+    rules : numpy.ndarray, shape (2m + 3, max_rules)
+        Rule columns (rows :data:`RULE_ROWS`), with the firing strengths in the phi row.
+    meta : numpy.ndarray, shape (4,)
+        :data:`META_FIELDS`; the output entry is written.
+    cfg : numpy.ndarray, shape (11 + 4m,)
+        :data:`CONFIG_FIELDS`, then the centre and width bounds.
+
+    Returns
+    -------
+    float
+        The bound estimate, in the unit of the network's output (>= 0).
+    """
     m2 = rules.shape[0] - 3
     n = int(meta[_N])
     out = float(np.dot(rules[m2, :n], rules[m2 + 1, :n]))
@@ -210,7 +225,23 @@ def scfnn_adapt(
     cfg: np.ndarray,
 ) -> None:
     """One Euler step of the adaptive laws at input ``z`` (that of the last estimate), then
-    projection; arrays as in :func:`scfnn_distances`, updated in place."""
+    projection; arrays as in :func:`scfnn_distances`, updated in place.
+
+    Parameters
+    ----------
+    drive : float
+        Nonnegative factor ``a`` of the laws (see the module docstring).
+    dt_s : float
+        Step, s.
+    z : numpy.ndarray, shape (m,)
+        Network input of the last estimate.
+    rules : numpy.ndarray, shape (2m + 3, max_rules)
+        Rule columns (rows :data:`RULE_ROWS`); weights, centres and widths are updated in place.
+    meta : numpy.ndarray, shape (4,)
+        :data:`META_FIELDS` (read only).
+    cfg : numpy.ndarray, shape (11 + 4m,)
+        :data:`CONFIG_FIELDS`, then the centre and width bounds.
+    """
     m = z.shape[0]
     w_row = 2 * m
     d_row = 2 * m + 1
@@ -280,6 +311,13 @@ def fbf_gradients(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Partial derivatives of each rule's FBF w.r.t. its own centres and widths (Eqs. 41-42).
 
+    Parameters
+    ----------
+    z : numpy.ndarray
+        Input, shape (m,).
+    centres, widths : numpy.ndarray
+        Shape (N, m), indexed by rule and input.
+
     Returns
     -------
     dphi_dc, dphi_dsigma : numpy.ndarray
@@ -291,7 +329,20 @@ def fbf_gradients(
 
 
 def grid_centres(lower: np.ndarray, upper: np.ndarray, points_per_input: int) -> np.ndarray:
-    """Centres of a regular grid of rules, shape (points_per_input**m, m)."""
+    """Centres of a regular grid of rules.
+
+    Parameters
+    ----------
+    lower, upper : numpy.ndarray, shape (m,)
+        Per-input ends of the grid, in the unit of the inputs (both ends included).
+    points_per_input : int
+        Grid points along each input.
+
+    Returns
+    -------
+    numpy.ndarray, shape (points_per_input**m, m)
+        Centres indexed by rule and input, the last input varying fastest.
+    """
     axes = [np.linspace(lo, hi, points_per_input) for lo, hi in zip(lower, upper, strict=True)]
     mesh = np.meshgrid(*axes, indexing="ij")
     return np.stack([g.ravel() for g in mesh], axis=1)
@@ -514,9 +565,19 @@ class SCFNN:
 
     # -- one sample -------------------------------------------------------------------------
     def estimate(self, z: np.ndarray) -> float:
-        """Self-construct on input ``z`` (shape (m,)) and return the bound estimate.
+        """Self-construct on input ``z`` and return the bound estimate.
 
         Caches the firing strengths for the following :meth:`adapt`.
+
+        Parameters
+        ----------
+        z : numpy.ndarray, shape (m,)
+            Network input (scaled tracking error for the controller's networks).
+
+        Returns
+        -------
+        float
+            The bound estimate, in ``[0, output_max]``.
         """
         self._z[:] = z
         scfnn_distances_kernel(self._z, self.rules_buffer_, self.meta_, self.config_)

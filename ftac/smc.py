@@ -168,6 +168,17 @@ def hypot2(x: float, y: float) -> float:
     Scaled by a power of two, squared without error, summed with compensation, then one
     correction step of the square root (the algorithm of CPython's ``vector_norm``). Inputs below
     the smallest normal number, where CPython rescales once more, fall back to ``math.hypot``.
+
+    Parameters
+    ----------
+    x, y : float
+        The two components, in one common unit.
+
+    Returns
+    -------
+    float
+        The Euclidean norm in that unit; inf when either input is infinite, else NaN when either
+        is NaN.
     """
     a = abs(x)
     b = abs(y)
@@ -287,10 +298,43 @@ def smc_begin(
 ) -> None:
     """First half of a compiled step: everything up to the networks' exponentials.
 
-    Measurement (rad, rad/s, m/s, rad, m) and command (rad, rad/s, rad/s^2, m/s, m/s^2) as
-    floats; ``cfg`` (:data:`CONFIG_FIELDS`), ``state`` (:data:`STATE_FIELDS`, updated),
-    ``params`` (packed nominal model), ``z`` (scaled error, shape (2,), written) and each
-    network's ``(rules, meta, config)`` arrays (see :mod:`ftac.scfnn`; ignored without networks).
+    Parameters
+    ----------
+    theta_rad : float
+        Measured pitch attitude, rad.
+    q_radps : float
+        Measured pitch rate, rad/s.
+    airspeed_mps : float
+        Measured true airspeed, m/s (filtered here when the configuration asks for it).
+    alpha_rad : float
+        Measured angle of attack, rad.
+    altitude_m : float
+        Measured altitude, m.
+    theta_cmd_rad : float
+        Commanded pitch attitude, rad.
+    theta_dot_cmd_radps : float
+        Its rate, rad/s.
+    theta_ddot_cmd_radps2 : float
+        Its second derivative, rad/s^2.
+    airspeed_cmd_mps : float
+        Commanded airspeed, m/s.
+    airspeed_dot_cmd_mps2 : float
+        Its rate, m/s^2.
+    cfg : numpy.ndarray, shape (22,)
+        Configuration, entries :data:`CONFIG_FIELDS`.
+    state : numpy.ndarray, shape (30,)
+        Step state, entries :data:`STATE_FIELDS` then the last command (4) and the scaled
+        ``g0`` rows (2 x 4); updated in place.
+    params : numpy.ndarray
+        Packed nominal model (:func:`aircraft.reduced_model.pack_params_array`).
+    z : numpy.ndarray, shape (2,)
+        Written: the scaled tracking error ``e_s`` (the networks' input).
+    rules1, meta1, net_cfg1 : numpy.ndarray
+        The rho_1 network's rule columns, shape (2m + 3, max_rules), counters, shape (4,), and
+        configuration, shape (11 + 4m,), with m = 2 inputs (see
+        :func:`ftac.scfnn.scfnn_distances`); updated in place. Placeholders without networks.
+    rules2, meta2, net_cfg2 : numpy.ndarray
+        The same for the rho_2 network.
     """
     a = cfg[_FAV]
     if a < 1.0:
@@ -358,9 +402,27 @@ def smc_finish(
 ) -> None:
     """Second half of a compiled step, after the networks' firing strengths are in place.
 
-    ``alloc`` has shape (4, 4): inverse allocation weights, lower and upper limits, trim.
-    Writes the commands into ``u_out`` (shape (4,), deg and N per engine) and the values of
-    :data:`ftac.controller.DIAGNOSTIC_NAMES` into ``diag_out`` (shape (8,)).
+    Parameters
+    ----------
+    cfg : numpy.ndarray, shape (22,)
+        Configuration, entries :data:`CONFIG_FIELDS`.
+    state : numpy.ndarray, shape (30,)
+        Step state left by :func:`smc_begin`; updated in place.
+    alloc : numpy.ndarray, shape (4, 4)
+        Indexed by row and actuator: inverse allocation weights, lower and upper limits, trim
+        controls (deg, deg, deg, N per engine).
+    z : numpy.ndarray, shape (2,)
+        Scaled tracking error written by :func:`smc_begin`.
+    rules1, meta1, net_cfg1 : numpy.ndarray
+        The rho_1 network's rule columns, shape (2m + 3, max_rules), counters, shape (4,), and
+        configuration, shape (11 + 4m,), with m = 2 inputs (see
+        :func:`ftac.scfnn.scfnn_distances`); updated in place. Placeholders without networks.
+    rules2, meta2, net_cfg2 : numpy.ndarray
+        The same for the rho_2 network.
+    u_out : numpy.ndarray, shape (4,)
+        Written: the actuator commands (deg, deg, deg, N per engine).
+    diag_out : numpy.ndarray, shape (8,)
+        Written: the values of :data:`ftac.controller.DIAGNOSTIC_NAMES`, in that order.
     """
     nets = cfg[_NETS] != 0.0
     if nets:
@@ -464,15 +526,44 @@ class BoundEstimator(Protocol):
     name: str
 
     def reset(self, dt_s: float) -> None:
-        """Forget everything learned."""
+        """Forget everything learned.
+
+        Parameters
+        ----------
+        dt_s : float
+            Control period, s.
+        """
         ...
 
     def estimate(self, e0: float, e1: float) -> tuple[float, float]:
-        """``(rho1_hat, rho2_hat)`` for the scaled tracking error ``(e0, e1)``."""
+        """``(rho1_hat, rho2_hat)`` for the scaled tracking error ``(e0, e1)``.
+
+        Parameters
+        ----------
+        e0, e1 : float
+            Pitch-rate and airspeed components of the scaled tracking error, scaled units.
+
+        Returns
+        -------
+        rho1_hat, rho2_hat : float
+            Bound estimates: ``rho1`` in scaled acceleration units, ``rho2`` dimensionless.
+        """
         ...
 
     def adapt(self, active: bool, f_norm: float, eta: float, dt_s: float) -> None:
-        """One step of the adaptive laws after :meth:`estimate` (``active``: outside dead zone)."""
+        """One step of the adaptive laws after :meth:`estimate`.
+
+        Parameters
+        ----------
+        active : bool
+            True while ``||S||`` is outside the dead zone (adaptation runs only then).
+        f_norm : float
+            ``||F||`` of the step, scaled acceleration units.
+        eta : float
+            Reaching gain, scaled acceleration units.
+        dt_s : float
+            Control period, s.
+        """
         ...
 
     def n_rules(self) -> tuple[int, int]:
@@ -620,7 +711,16 @@ class SlidingModeController:
 
     # -- Controller protocol ----------------------------------------------------------------
     def reset(self, trim: TrimPoint, t0_s: float = 0.0) -> None:
-        """Forget everything learned; allocate about ``trim``'s controls."""
+        """Forget everything learned; allocate about ``trim``'s controls.
+
+        Parameters
+        ----------
+        trim : TrimPoint
+            The plant's trim point: preferred controls of the allocation and, with
+            ``trim_referenced``, where the design model is made exact.
+        t0_s : float
+            Simulation time of the first step, s.
+        """
         self.pitch_loop_ = PitchLoop(self.k_theta_per_s)
         lower, upper = controller_limits()
         self.allocator_ = Allocator(weights_from_limits(lower, upper), lower, upper)
@@ -724,8 +824,18 @@ class SlidingModeController:
     def step_into(
         self, t_s: float, measurement: Measurement, command: Command, diagnostics_out: np.ndarray
     ) -> np.ndarray:
-        """:meth:`step`, writing the diagnostics into ``diagnostics_out`` (shape (8,), in
-        :data:`ftac.controller.DIAGNOSTIC_NAMES` order) on the way.
+        """:meth:`step`, writing the diagnostics into ``diagnostics_out`` on the way.
+
+        Parameters
+        ----------
+        t_s : float
+            Simulation time, s.
+        measurement : Measurement
+            Sensed aircraft state.
+        command : Command
+            Pitch-attitude and airspeed reference with derivatives.
+        diagnostics_out : numpy.ndarray, shape (8,)
+            Written: the values of :data:`ftac.controller.DIAGNOSTIC_NAMES`, in that order.
 
         Returns
         -------
@@ -749,8 +859,23 @@ class SlidingModeController:
         return self.kernel_u_
 
     def step(self, t_s: float, measurement: Measurement, command: Command) -> np.ndarray:
-        """Actuator commands, shape (4,): ``[elevator_inner deg, elevator_outer deg,
-        stabilizer deg, thrust N per engine]``."""
+        """One control step.
+
+        Parameters
+        ----------
+        t_s : float
+            Simulation time, s.
+        measurement : Measurement
+            Sensed aircraft state.
+        command : Command
+            Pitch-attitude and airspeed reference with derivatives.
+
+        Returns
+        -------
+        numpy.ndarray, shape (4,)
+            Actuator commands ``[elevator_inner deg, elevator_outer deg, stabilizer deg,
+            thrust N per engine]`` (a new array).
+        """
         if self.kernel_:
             return self.step_into(t_s, measurement, command, self.kernel_diag_).copy()
         m = measurement

@@ -27,28 +27,7 @@ PACKAGES = ("aircraft", "ftac", "cosim")
 
 # Modules whose docstrings are not checked yet, with the reason. A module leaves this list as
 # soon as it is clean (test_exemptions_are_still_needed says when).
-EXEMPT_MODULES: dict[str, str] = {
-    "cosim.actuators": "being edited; document after",
-    "cosim.campaign_summary": "being edited; document after",
-    "cosim.compare_plots": "being edited; document after",
-    "cosim.comparison": "being edited; document after",
-    "cosim.departure": "being edited; document after",
-    "cosim.faults": "being edited; document after",
-    "cosim.loop": "being edited; document after",
-    "cosim.plant": "being edited; document after",
-    "cosim.plots": "being edited; document after",
-    "cosim.reduced_plant": "being edited; document after",
-    "cosim.scenario": "being edited; document after",
-    "ftac.allocation": "being edited; document after",
-    "ftac.controller": "being edited; document after",
-    "ftac.estimators": "being edited; document after",
-    "ftac.filters": "being edited; document after",
-    "ftac.linear_analysis": "being edited; document after",
-    "ftac.pitch_loop": "being edited; document after",
-    "ftac.registry": "being edited; document after",
-    "ftac.scfnn": "being edited; document after",
-    "ftac.smc": "being edited; document after",
-}
+EXEMPT_MODULES: dict[str, str] = {}
 # Not checked by rule: a dataclass's generated __init__ takes its fields, which are data
 # attributes named with their units (described under Attributes or in the class text), and a
 # typing.Protocol's __init__ is typing's own.
