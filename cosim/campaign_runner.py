@@ -21,7 +21,10 @@ need no shared file system.
 Local workers (:class:`WorkerPool`) are started once per campaign, or once for several, and
 warmed before they take work: each imports the simulation code and runs a few steps of every
 (plant, controller) of the campaign, so that loading the compiled kernels is not charged to the
-first runs. Campaign runs use one BLAS thread (:func:`one_blas_thread`).
+first runs. Campaign runs use one BLAS thread (:func:`cosim.blas_threads.one_blas_thread`, also
+importable from here). Pool workers ignore Ctrl-C: the coordinating process stops them, so an
+interrupt (even in the middle of a numba compile in a worker) is one line, not a traceback per
+worker, and every run finished before it stays recorded.
 """
 
 from __future__ import annotations
@@ -31,7 +34,9 @@ import io
 import json
 import math
 import os
+import signal
 import sys
+import threading
 import time
 import traceback
 import uuid
@@ -44,6 +49,7 @@ import numpy as np
 import pandas as pd
 
 from aircraft.errors import FtacError
+from cosim.blas_threads import one_blas_thread
 from cosim.campaign import Campaign, RunSpec
 from cosim.campaign_summary import evaluate_recovery, is_recovered
 from cosim.metrics import METRIC_KEYS
@@ -228,35 +234,12 @@ def _iter_serial(tasks: Sequence[RunTask]) -> Iterator[tuple[RunTask, dict[str, 
             yield task, execute_run(task)
 
 
-# Variables that set the thread pools of the BLAS libraries numpy and scipy load (OpenBLAS;
-# MKL or OpenMP builds). A run's matrices are a few elements wide, so extra BLAS threads buy
-# nothing and cost a great deal once the cores are shared: on the project's 2-core machine
-# with other work on it, one 30 s run took 101 ms (70 ms of CPU) with the default threads and
-# 28 ms with one, with bit-identical results. Campaign runs therefore use one BLAS thread (the
-# workers are the parallelism; dask's nanny does the same for its workers), unless the user
-# set one of these variables.
-_BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
-
-
-def one_blas_thread() -> Any:
-    """A context manager under which this process's BLAS libraries use one thread.
-
-    Does nothing when the environment sets :data:`_BLAS_THREAD_VARIABLES` (the user's choice
-    stands). The previous limits come back on exit.
-    """
-    if any(name in os.environ for name in _BLAS_THREAD_VARIABLES):
-        return contextlib.nullcontext()
-    from threadpoolctl import threadpool_limits
-
-    import cosim.loop  # noqa: F401  (loads numpy's and scipy's BLAS, so both are limited)
-
-    return threadpool_limits(limits=1, user_api="blas")
-
-
 # Simulated steps of a warm-up run: enough to call every compiled kernel of the loop once.
 _WARM_UP_STEPS = 3
 # How long a worker waits for the others to be ready before the pool counts as broken, s.
 _READY_TIMEOUT_S = 600.0
+# How long a stopped worker is given to exit before it is killed, s.
+_STOP_TIMEOUT_S = 5.0
 
 
 def warm_up_tasks(tasks: Sequence[RunTask]) -> list[RunTask]:
@@ -309,11 +292,43 @@ def warm_up(tasks: Sequence[RunTask]) -> float:
 
 
 def _init_worker(warm: Sequence[RunTask], ready: Any) -> None:
-    """Initializer of a pool worker: one BLAS thread, warm-up, then wait for the other workers."""
+    """Initializer of a pool worker: ignore Ctrl-C, one BLAS thread, warm-up, then wait for the
+    other workers."""
+    # A terminal's Ctrl-C reaches every process of the foreground group. The coordinator stops
+    # the workers itself; an interrupt here would only print a traceback (a worker interrupted
+    # inside numba's compiler prints hundreds of lines).
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if hasattr(signal, "pthread_sigmask"):  # blocked while the coordinator spawned this process
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
     one_blas_thread().__enter__()  # for the worker's whole life
     for task in warm:
         execute_run(task)
-    ready.wait(_READY_TIMEOUT_S)
+    try:
+        ready.wait(_READY_TIMEOUT_S)
+    except threading.BrokenBarrierError:
+        # The pool is being closed (or another worker never came up); the coordinator deals
+        # with it, and an exception here would print a traceback.
+        pass
+
+
+@contextlib.contextmanager
+def _sigint_blocked() -> Iterator[None]:
+    """Hold Ctrl-C in this thread while worker processes are spawned.
+
+    A spawned worker inherits the signal mask, so it cannot be interrupted before its
+    initializer ignores SIGINT (the interpreter start and imports before it take about a
+    second). An interrupt that arrives meanwhile is delivered here on exit, not lost.
+    """
+    if not hasattr(signal, "pthread_sigmask") or (
+        threading.current_thread() is not threading.main_thread()
+    ):
+        yield
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 def _ready() -> int:
@@ -369,7 +384,9 @@ class WorkerPool:
         # One submit per worker spawns every worker now; a worker takes work only after its
         # initializer, which returns once all workers are warm.
         try:
-            for fut in [self._pool.submit(_ready) for _ in range(self.workers)]:
+            with _sigint_blocked():  # each submit spawns a worker (spawn context)
+                futures = [self._pool.submit(_ready) for _ in range(self.workers)]
+            for fut in futures:
                 fut.result()
         except BrokenProcessPool:
             self.close()
@@ -399,7 +416,8 @@ class WorkerPool:
         self.start()
         futures = {}
         try:
-            futures = {self._pool.submit(execute_run, t): t for t in tasks}
+            with _sigint_blocked():  # in case a submit replaces a worker
+                futures = {self._pool.submit(execute_run, t): t for t in tasks}
             for fut in as_completed(futures):
                 yield futures[fut], fut.result()
         except BrokenProcessPool:
@@ -413,13 +431,31 @@ class WorkerPool:
                 fut.cancel()
 
     def close(self) -> None:
-        """Stop the workers without waiting for queued runs."""
+        """Stop the workers now: queued runs are dropped, runs in progress abandoned.
+
+        Workers ignore Ctrl-C, so after an interrupt they are terminated here rather than left
+        to finish their runs (whose outcomes nobody would record); idle workers are stopped the
+        same way. Returns once every worker process has exited.
+        """
         if self._ready is not None:
-            self._ready.abort()  # workers still waiting for the others give up and exit
+            self._ready.abort()  # workers still waiting for the others give up
             self._ready = None
-        if self._pool is not None:
-            self._pool.shutdown(wait=False, cancel_futures=True)
-            self._pool = None
+        if self._pool is None:
+            return
+        pool, self._pool = self._pool, None
+        # The executor has no public way to stop a busy worker (Python 3.14 adds
+        # terminate_workers); its process table is the only handle on them.
+        processes = list((getattr(pool, "_processes", None) or {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for proc in processes:
+            if proc.is_alive():
+                proc.terminate()
+        for proc in processes:
+            proc.join(_STOP_TIMEOUT_S)
+            if proc.is_alive():  # SIGTERM ignored or stuck in the kernel
+                proc.kill()
+                proc.join(_STOP_TIMEOUT_S)
+        pool.shutdown(wait=True)  # joins the executor's manager thread
 
     def __enter__(self) -> WorkerPool:
         self.start()
@@ -449,7 +485,37 @@ def require_dask() -> Any:
     return dd
 
 
+@contextlib.contextmanager
+def _environment_restored() -> Iterator[None]:
+    """Put back on exit (also on error or Ctrl-C) every ``os.environ`` entry changed inside.
+
+    distributed's nanny writes its workers' settings (``OMP_NUM_THREADS=1`` and the other
+    thread limits, ``PYTHONHASHSEED``, ``MALLOC_TRIM_THRESHOLD_``, ``__DASK_PARENT_PID``) into
+    the calling process's environment before each worker start and never removes them. Left
+    there, they would reach everything this process starts later, and a thread limit would
+    read as the user's own choice (see :func:`cosim.blas_threads.user_chose_blas_threads`).
+    """
+    before = dict(os.environ)
+    try:
+        yield
+    finally:
+        for key in set(os.environ) - set(before):
+            os.environ.pop(key, None)
+        for key, value in before.items():
+            if os.environ.get(key) != value:
+                os.environ[key] = value
+
+
 def _iter_dask(
+    tasks: Sequence[RunTask], workers: int, address: str
+) -> Iterator[tuple[RunTask, dict[str, Any]]]:
+    # The nanny sets the environment again each time it (re)starts a worker, so it is restored
+    # only once the cluster is closed.
+    with _environment_restored():
+        yield from _iter_dask_cluster(tasks, workers, address)
+
+
+def _iter_dask_cluster(
     tasks: Sequence[RunTask], workers: int, address: str
 ) -> Iterator[tuple[RunTask, dict[str, Any]]]:
     dd = require_dask()
@@ -900,6 +966,7 @@ def run_campaign(
             file=sys.stderr, dynamic_ncols=True,
         )  # fmt: skip
     started = time.perf_counter()
+    outcomes: Iterator[tuple[RunTask, dict[str, Any]]] = iter(())
     try:
         outcomes = iter_outcomes(tasks, workers=workers, dask_address=dask_address, pool=pool)
         for task, outcome in outcomes:
@@ -924,10 +991,38 @@ def run_campaign(
                     on_record(spec, record)
             if bar is not None:
                 bar.update(1)
+    except BaseException:
+        if bar is not None:
+            bar.leave = False  # an interrupted campaign ends with one line, not a stale bar
+        raise
     finally:
+        # Now, not when the generator is collected: stops the workers (a local pool terminates
+        # them at once) and closes a Dask cluster before the table is rebuilt.
+        close = getattr(outcomes, "close", None)
+        if close is not None:
+            close()
         if bar is not None:
             bar.close()
         report.wall_time_s = time.perf_counter() - started
-        # Also after Ctrl-C: the table then holds every run finished so far.
-        report.results = store.rebuild(campaign)
+        # Also after Ctrl-C: the table then holds every run finished so far. A second Ctrl-C
+        # waits for it (reading the run files takes well under a second per thousand runs).
+        with _ctrl_c_deferred():
+            report.results = store.rebuild(campaign)
     return report
+
+
+@contextlib.contextmanager
+def _ctrl_c_deferred() -> Iterator[None]:
+    """Hold a Ctrl-C that arrives inside until the block is done, then raise it."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: caught.append(signum))
+    try:
+        yield
+    finally:
+        # None: a handler installed outside Python, which cannot be put back as it was.
+        signal.signal(signal.SIGINT, signal.default_int_handler if previous is None else previous)
+    if caught:
+        raise KeyboardInterrupt

@@ -3,6 +3,8 @@
 Each subcommand lives in ``cosim/commands/<name>.py`` and provides ``HELP`` (one line),
 ``add_arguments(parser)`` and ``run(args) -> int``. User errors (:class:`FtacError`, bad
 arguments, missing files) print one line on stderr and exit with status 2, never a traceback.
+Every command runs with one BLAS thread (:func:`cosim.blas_threads.one_blas_thread`) unless
+the user sets ``OPENBLAS_NUM_THREADS``, ``OMP_NUM_THREADS`` or ``MKL_NUM_THREADS``.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 
 from aircraft.errors import FtacError
+from cosim.blas_threads import one_blas_thread
 
 __all__ = ["main"]
 
@@ -69,7 +72,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             parser = build_parser()
             args = parser.parse_args(argv)
             command = f"ftac {args.command}"
-            return int(args._run(args) or 0)
+            with one_blas_thread():
+                return int(args._run(args) or 0)
     except FtacError as exc:
         sys.stderr.write(f"{command}: error: {_one_line(str(exc))}\n")
         return EXIT_USAGE

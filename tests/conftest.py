@@ -31,19 +31,6 @@ except ImportError:  # pragma: no cover - matplotlib is a dependency
 _RC_LAZY = frozenset({"backend", "backend_fallback"})
 # pytest itself keeps the current test's name here.
 _ENV_PYTEST = "PYTEST_CURRENT_TEST"
-# Known exemption: starting a Dask LocalCluster (distributed's nanny) writes these into the
-# parent's os.environ for its workers. It is Dask's doing, not the project's; the fixture puts
-# them back as they were so they do not reach later tests, and does not fail the test.
-_ENV_DASK = frozenset(
-    {
-        "MALLOC_TRIM_THRESHOLD_",
-        "MKL_NUM_THREADS",
-        "OMP_NUM_THREADS",
-        "OPENBLAS_NUM_THREADS",
-        "PYTHONHASHSEED",
-        "__DASK_PARENT_PID",
-    }
-)
 
 
 def _rc_snapshot() -> dict[str, object]:
@@ -53,15 +40,7 @@ def _rc_snapshot() -> dict[str, object]:
 
 
 def _env_snapshot() -> dict[str, str]:
-    return {k: v for k, v in os.environ.items() if k != _ENV_PYTEST and k not in _ENV_DASK}
-
-
-def _restore_dask_env(before: dict[str, str]) -> None:
-    for key in _ENV_DASK:
-        if key in before:
-            os.environ[key] = before[key]
-        else:
-            os.environ.pop(key, None)
+    return {k: v for k, v in os.environ.items() if k != _ENV_PYTEST}
 
 
 def _rng_state() -> tuple:
@@ -75,11 +54,9 @@ def _no_global_state_change() -> Iterator[None]:
     """Fail a test that leaves numpy's global RNG, os.environ, rcParams or the cwd changed."""
     rng = _rng_state()
     env = _env_snapshot()
-    dask_env = {k: os.environ[k] for k in _ENV_DASK if k in os.environ}
     rc = _rc_snapshot()
     cwd = os.getcwd()
     yield
-    _restore_dask_env(dask_env)
     problems = []
     if _rng_state() != rng:
         problems.append("numpy's legacy global RNG state (np.random.seed or a draw from it)")

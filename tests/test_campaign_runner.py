@@ -94,9 +94,13 @@ def test_smoke_campaign_same_metrics_with_two_workers_and_dask(smoke_serial, tmp
     assert pool.ran == len(campaign.runs) and not pool.crashed
     pd.testing.assert_frame_equal(_comparable(pool.results), _comparable(serial))
     pytest.importorskip("dask.distributed")
+    env_before = dict(os.environ)
     dask = run_campaign(
         campaign, tmp_path / "dask", workers=2, dask_address="local", progress=False
     )
+    # distributed's nanny writes OMP_NUM_THREADS, PYTHONHASHSEED, ... into this process's
+    # environment for its workers; the backend puts it back as it was
+    assert dict(os.environ) == env_before
     assert dask.ran == len(campaign.runs) and not dask.crashed
     pd.testing.assert_frame_equal(_comparable(dask.results), _comparable(serial))
     # the per-run files agree too, metric by metric
@@ -316,3 +320,60 @@ def test_killed_campaign_resumes_without_losing_or_duplicating_runs(tmp_path):
     for name, data in first.items():  # finished before the kill: kept, not redone
         assert (runs / name).read_bytes() == data
     assert not list(runs.glob(".*.tmp-*"))
+
+
+def test_environment_is_restored_after_the_dask_backend_fails(monkeypatch):
+    """Whatever the cluster wrote into os.environ goes away also when the campaign stops
+    with an error in the middle (here the cluster breaks after one run)."""
+    from cosim import campaign_runner
+
+    monkeypatch.setenv("FTAC_TEST_KEPT", "as the user set it")
+    monkeypatch.delenv("FTAC_TEST_ADDED", raising=False)
+    before = dict(os.environ)
+
+    def leaky_cluster(tasks, workers, address):
+        os.environ["FTAC_TEST_ADDED"] = "1"  # what the nanny does with OMP_NUM_THREADS
+        os.environ["FTAC_TEST_KEPT"] = "overwritten"
+        del os.environ["JSBSIM_DEBUG"]
+        yield tasks[0], {"status": "ok"}
+        raise RuntimeError("scheduler went away")
+
+    monkeypatch.setattr(campaign_runner, "_iter_dask_cluster", leaky_cluster)
+    outcomes = campaign_runner._iter_dask(["a-task"], 1, "local")
+    assert next(outcomes)[0] == "a-task"
+    assert os.environ["FTAC_TEST_ADDED"] == "1"  # left alone while the cluster runs
+    with pytest.raises(RuntimeError, match="scheduler went away"):
+        next(outcomes)
+    assert dict(os.environ) == before
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="SIGINT to a process")
+def test_closing_a_busy_pool_stops_its_workers_at_once():
+    """Workers ignore SIGINT (a terminal's Ctrl-C reaches them too; the coordinator stops
+    them): a pool closed while its workers are in the middle of long runs terminates them
+    instead of waiting for the runs to end."""
+    from cosim.campaign_runner import execute_run
+
+    spec = load_campaign(SMOKE).runs[0]
+    long = spec.scenario.with_changes(duration_s=20000.0)  # about a minute per run
+    task = RunTask("long", long, spec.controller, spec.recovery_from_s)
+    pool = WorkerPool(2)
+    try:
+        pool.start()
+        workers = list(pool._pool._processes.values())
+        futures = [pool._pool.submit(execute_run, task) for _ in workers]
+        deadline = time.monotonic() + 10.0
+        while not all(f.running() for f in futures) and time.monotonic() < deadline:
+            time.sleep(0.02)
+        time.sleep(0.3)  # inside the simulation by now
+        for proc in workers:
+            os.kill(proc.pid, signal.SIGINT)
+        time.sleep(0.5)
+        assert all(proc.is_alive() for proc in workers)
+        assert not any(f.done() for f in futures)  # the runs went on
+    finally:
+        started = time.monotonic()
+        pool.close()
+        closed_s = time.monotonic() - started
+    assert not any(proc.is_alive() for proc in workers)
+    assert closed_s < 3.0, f"close took {closed_s:.1f} s"

@@ -20,6 +20,7 @@ import sys
 import time
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 from cosim.cli import main
@@ -648,12 +649,151 @@ def test_ctrl_c_during_batch_keeps_recorded_runs(files, tmp_path):
             proc.wait()
     assert proc.returncode == 130, err
     assert "Traceback" not in err
-    assert err.strip().splitlines()[-1] == "ftac batch: interrupted"
+    resume = "(rerun the same command to resume)"
+    last = err.strip().splitlines()[-1]
+    assert last == f"ftac batch: interrupted; 1 of 2 runs recorded in {out} {resume}"
     recorded = list(runs.glob("*.json"))
     assert len(recorded) == 1
     record = json.loads(recorded[0].read_text(encoding="utf-8"))
     assert record["status"] in ("ok", "departed")
     assert [p.name for p in out.rglob("*") if p.name.startswith(".") or ".tmp" in p.name] == []
+    results = pd.read_parquet(out / "results.parquet")  # rebuilt after the interrupt
+    assert list(results["run_id"]) == [record["run_id"]]
+
+
+def _ctrl_c_in_a_terminal(argv: list[str], cwd: Path, env: dict[str, str], ready, delay_s: float):
+    """Run ``ftac argv`` on a pseudo-terminal, type Ctrl-C once ``ready()`` and ``delay_s``
+    have passed, and return (exit status, terminal output, seconds from Ctrl-C to exit,
+    processes of its session still alive after it exited).
+
+    The terminal sends SIGINT to the whole foreground process group, pool workers included,
+    exactly as a user's Ctrl-C does.
+    """
+    import pty
+    import select
+
+    pid, fd = pty.fork()
+    if pid == 0:  # the child: becomes the session leader on the new terminal
+        try:
+            os.chdir(cwd)
+            os.execve(str(FTAC), ["ftac", *argv], env)
+        finally:
+            os._exit(127)
+    output = b""
+    sent_at = None
+    started = time.monotonic()
+    while True:
+        if sent_at is None and ready():
+            time.sleep(delay_s)
+            os.write(fd, b"\x03")
+            sent_at = time.monotonic()
+        if time.monotonic() - started > 120.0:
+            os.kill(pid, signal.SIGKILL)
+        readable, _, _ = select.select([fd], [], [], 0.05)
+        if readable:
+            try:
+                data = os.read(fd, 65536)
+            except OSError:  # the terminal closed: every process on it has exited
+                break
+            if not data:
+                break
+            output += data
+    _, status = os.waitpid(pid, 0)
+    exited_s = time.monotonic() - (sent_at or started)
+    os.close(fd)
+    # multiprocessing's resource tracker exits just after the command, once its pipe closes.
+    _wait_for(lambda: not _live_group_members(pid), 2.0)
+    left = _live_group_members(pid)
+    return os.waitstatus_to_exitcode(status), output.decode(errors="replace"), exited_s, left
+
+
+def _live_group_members(pgid: int) -> list[int]:
+    """Pids of the running (not zombie) processes of process group ``pgid`` (Linux /proc).
+
+    An orphan that exited shows up as a zombie until its new parent reaps it, which a
+    container's init may never do; it is not a process left running.
+    """
+    pids = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            state, _ppid, group = stat.read_text().rsplit(")", 1)[1].split()[:3]
+        except (OSError, ValueError):
+            continue  # exited meanwhile
+        if int(group) == pgid and state != "Z":
+            pids.append(int(stat.parent.name))
+    return pids
+
+
+def _interrupted_campaign(files, tmp_path: Path) -> tuple[Path, Path]:
+    d = files["base.yaml"].parent
+    camp = write(
+        d / "slow_pool.yaml",
+        CAMPAIGN.format(
+            name="slow_pool",
+            biases="[2.0, 4.0]",
+            # Two short runs, then two that last about a minute each.
+            extra="  duration_s: [3, 20000]\n  controller: [pid]\n",
+        ),
+    )
+    return camp, tmp_path / "pool_out"
+
+
+def _assert_one_interrupt_line(status: int, output: str, exited_s: float, left: bool, out: Path):
+    assert status == 130, output
+    assert "Traceback" not in output and "Exception" not in output, output
+    lines = [line for line in output.replace("\r", "").split("\n") if line.strip()]
+    # the start line, then the interrupt: one line (no stale progress bar, nothing from workers)
+    assert len(lines) == 2, output
+    assert lines[0].startswith("ftac batch: slow_pool: 4 runs, 2 workers")
+    n_done = len(list((out / "runs").glob("*.json"))) if (out / "runs").is_dir() else 0
+    assert lines[1].endswith(
+        f"ftac batch: interrupted; {n_done} of 4 runs recorded in {out} "
+        "(rerun the same command to resume)"
+    ), output
+    assert exited_s < 3.0, f"took {exited_s:.1f} s to stop"
+    assert not left, f"processes outlived the command: {left}"
+    if n_done:
+        results = pd.read_parquet(out / "results.parquet")
+        assert len(results) == n_done and set(results["status"]) <= {"ok", "departed"}
+
+
+@pytest.mark.skipif(not LINUX, reason="a pseudo-terminal")
+def test_ctrl_c_in_a_terminal_stops_a_worker_pool_at_once(files, tmp_path):
+    """Ctrl-C with 2 workers busy on long runs: one line, exit 130 within a few tenths of a
+    second, no worker left behind, and the two short runs finished before it recorded."""
+    camp, out = _interrupted_campaign(files, tmp_path)
+    runs = out / "runs"
+    status, output, exited_s, left = _ctrl_c_in_a_terminal(
+        ["batch", str(camp), "--out", str(out), "--workers", "2", "--no-figures"],
+        tmp_path,
+        dict(os.environ),
+        ready=lambda: runs.is_dir() and len(list(runs.glob("*.json"))) >= 2,
+        delay_s=0.3,
+    )
+    _assert_one_interrupt_line(status, output, exited_s, left, out)
+    assert len(list(runs.glob("*.json"))) == 2
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not LINUX, reason="a pseudo-terminal")
+@pytest.mark.parametrize("delay_s", [0.5, 1.5, 2.5, 3.5])
+def test_ctrl_c_while_pool_workers_compile(delay_s, files, tmp_path):
+    """Ctrl-C while the workers start and compile their kernels (an empty kernel cache): the
+    workers ignore it and are stopped by the command, so no traceback reaches the terminal."""
+    from aircraft._jit import COMPILED
+
+    if not COMPILED:
+        pytest.skip("numba is not in use")
+    camp, out = _interrupted_campaign(files, tmp_path)
+    env = {**os.environ, "FTAC_NUMBA_CACHE_DIR": str(tmp_path / "empty_cache")}
+    status, output, exited_s, left = _ctrl_c_in_a_terminal(
+        ["batch", str(camp), "--out", str(out), "--workers", "2", "--no-figures"],
+        tmp_path,
+        env,
+        ready=lambda: (out / "campaign.json").is_file(),
+        delay_s=delay_s,
+    )
+    _assert_one_interrupt_line(status, output, exited_s, left, out)
 
 
 def test_environment_errors_are_one_line(files, tmp_path, capsys, monkeypatch):

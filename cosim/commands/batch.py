@@ -23,6 +23,8 @@ if TYPE_CHECKING:
 
 __all__ = ["HELP", "add_arguments", "run"]
 
+# Exit status after Ctrl-C, as the shell reports a process ended by SIGINT (128 + 2).
+EXIT_INTERRUPTED = 130
 HELP = "run a campaign file (sweeps x Monte Carlo draws) on a process pool or Dask; resumable"
 
 
@@ -94,10 +96,11 @@ def run(args: argparse.Namespace) -> int:
     Returns
     -------
     int
-        Exit status (0, or 1 when some run crashed; bad input raises FtacError).
+        Exit status (0; 1 when some run crashed; 130 after Ctrl-C, with every run finished
+        before it recorded and in results.parquet). Bad input raises FtacError.
     """
     from cosim.campaign import load_campaign
-    from cosim.campaign_runner import require_dask, run_campaign
+    from cosim.campaign_runner import ResultStore, require_dask, run_campaign
     from cosim.campaign_summary import write_summary
 
     campaign = load_campaign(args.campaign)
@@ -119,13 +122,22 @@ def run(args: argparse.Namespace) -> int:
         f"ftac batch: {campaign.name}: {len(campaign.runs)} runs, {workers} worker"
         f"{'s' if workers != 1 else ''} on {backend}; writing {out}\n"
     )
-    report = run_campaign(
-        campaign,
-        out,
-        workers=workers,
-        dask_address=args.dask,
-        keep_timeseries=True if args.keep_timeseries else None,
-    )
+    try:
+        report = run_campaign(
+            campaign,
+            out,
+            workers=workers,
+            dask_address=args.dask,
+            keep_timeseries=True if args.keep_timeseries else None,
+        )
+    except KeyboardInterrupt:
+        # The workers are stopped and results.parquet holds every run finished before it.
+        n_done = len(ResultStore(out).finished(campaign.run_ids))
+        sys.stderr.write(
+            f"ftac batch: interrupted; {n_done} of {len(campaign.runs)} runs recorded in {out} "
+            "(rerun the same command to resume)\n"
+        )
+        return EXIT_INTERRUPTED
     results = report.results
     sys.stderr.write(
         f"ftac batch: {report.skipped} runs already recorded, {report.ran} run now "
