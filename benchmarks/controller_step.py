@@ -1,4 +1,4 @@
-"""Cost of one controller step, in microseconds, for each SMC variant.
+"""Cost of one controller step, in microseconds, for each registered controller.
 
 Each controller runs a closed loop on the nominal reduced model (RK4 at 100 Hz, a prefiltered
 2 deg pitch step; with ``--fault``, the paper's Scenario I perturbation and Factor 2 faults from
@@ -20,11 +20,11 @@ from aircraft.b747_params import B747Params
 from aircraft.reduced_model import ALPHA, THETA, H, Q, V, derivatives_scalar, pack_params
 from aircraft.trim import trim_reduced
 from ftac.controller import Command, Measurement
-from ftac.registry import make_controller
+from ftac.registry import CONTROLLERS, make_controller
 
 __all__ = ["main", "time_controller"]
 
-NAMES = ("scfnn", "self_learning", "fls", "fixed_smc")
+NAMES = tuple(CONTROLLERS)  # the four SMC estimators, indi, pid
 DT_S = 0.01
 
 
