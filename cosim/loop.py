@@ -205,6 +205,7 @@ def run_loop(
     networks = _fuzzy_networks(controller)
     net_every = max(1, round(scenario.rate_hz / NETWORK_SAMPLE_HZ)) if networks else 0
     net_samples: list[tuple[int, list[float]]] = []
+    net_bounds = _network_bounds(networks)
     bar = _progress_bar(n, progress, f"{scenario.name}/{controller_name}")
     bar_every = max(1, n // 200)
     started = time.perf_counter()
@@ -249,7 +250,7 @@ def run_loop(
                    meas.alpha_rad, meas.altitude_m))  # fmt: skip
         add_command(u4)
         if net_every and k % net_every == 0:
-            net_samples.append((k, _network_envelope(networks)))
+            net_samples.append((k, _network_envelope(networks, net_bounds)))
         if not (isfinite(u0) and isfinite(u1) and isfinite(u2) and isfinite(u3)):
             departure_reason = "non-finite controller command"
             departure_time = t
@@ -323,7 +324,18 @@ def _fuzzy_networks(controller: Controller) -> list:
     """The controller's fuzzy networks in :data:`NETWORK_NAMES` order, or ``[]``.
 
     A controller with networks offers ``fuzzy_networks()``: a mapping from network name to an
-    object with ``parameter_extremes()`` and ``projection_bounds()`` (:class:`ftac.scfnn.SCFNN`).
+    object with ``n_rules_``, ``centres_``, ``widths_`` (shape (N, m)) and
+    ``projection_bounds()`` (:class:`ftac.scfnn.SCFNN`).
+
+    Parameters
+    ----------
+    controller : Controller
+        The controller of the run.
+
+    Returns
+    -------
+    list
+        One entry per name of :data:`NETWORK_NAMES` (``None`` where it has no such network).
     """
     get = getattr(controller, "fuzzy_networks", None)
     found = get() if callable(get) else {}
@@ -332,23 +344,58 @@ def _fuzzy_networks(controller: Controller) -> list:
     return [found.get(name) for name in NETWORK_NAMES]
 
 
-def _network_envelope(networks: list) -> list[float]:
-    """Values of :data:`NETWORK_COLUMNS` now: per network, centre then width, each as
-    (min, max over rules and inputs, lower, upper projection bound)."""
-    values: list[float] = []
+def _network_bounds(networks: list) -> list[tuple[float, float, float, float]]:
+    """Per network: (centre lower, centre upper, width lower, width upper) over its inputs.
+
+    The projection boxes are constructor parameters, so they are read once per run.
+
+    Parameters
+    ----------
+    networks : list
+        As returned by :func:`_fuzzy_networks`.
+
+    Returns
+    -------
+    list of tuple
+        NaN where a network is missing.
+    """
+    bounds = []
     for net in networks:
         if net is None:
-            values.extend([math.nan] * (len(NETWORK_COLUMNS) // len(NETWORK_NAMES)))
+            bounds.append((math.nan,) * 4)
             continue
-        ext = net.parameter_extremes()
         box = net.projection_bounds()
-        for quantity in ("centre", "width"):
-            low = ext[f"{quantity}_min"]
-            high = ext[f"{quantity}_max"]
-            values += [
-                float(np.min(low)) if np.isfinite(low).all() else math.nan,
-                float(np.max(high)) if np.isfinite(high).all() else math.nan,
-                float(np.min(box[f"{quantity}_lower"])),
-                float(np.max(box[f"{quantity}_upper"])),
-            ]
+        bounds.append((
+            float(np.min(box["centre_lower"])), float(np.max(box["centre_upper"])),
+            float(np.min(box["width_lower"])), float(np.max(box["width_upper"])),
+        ))  # fmt: skip
+    return bounds
+
+
+def _network_envelope(networks: list, bounds: list) -> list[float]:
+    """Values of :data:`NETWORK_COLUMNS` now: per network, centre then width, each as
+    (min, max over rules and inputs, lower, upper projection bound); NaN without rules.
+
+    Parameters
+    ----------
+    networks : list
+        As returned by :func:`_fuzzy_networks`.
+    bounds : list
+        As returned by :func:`_network_bounds` for the same networks.
+
+    Returns
+    -------
+    list of float
+        ``len(NETWORK_COLUMNS)`` values.
+    """
+    nan = math.nan
+    values: list[float] = []
+    for net, (c_lo, c_hi, w_lo, w_hi) in zip(networks, bounds, strict=True):
+        if net is None or net.n_rules_ == 0:
+            values += [nan, nan, c_lo, c_hi, nan, nan, w_lo, w_hi]
+            continue
+        c = net.centres_
+        w = net.widths_
+        values += [float(c.min()), float(c.max()), c_lo, c_hi,
+                   float(w.min()), float(w.max()), w_lo, w_hi]  # fmt: skip
     return values
