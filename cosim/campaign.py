@@ -488,6 +488,13 @@ def parse_campaign(
     rd = _Reader(source)
     if not isinstance(raw, dict):
         raise rd.error("(top level)", f"must be a mapping, got {value_kind(raw)}", 1)
+    if "scenarios" not in raw and ("initial" in raw or "duration_s" in raw):
+        raise rd.error(
+            "(top level)",
+            "this is a scenario file, not a campaign: run it with 'ftac run', or name it under "
+            "'scenarios:' in a campaign file",
+            1,
+        )
     rd.check_keys(raw, _TOP_KEYS, "")
     if "name" not in raw:
         raise rd.error("(top level)", "missing required key 'name'", _line(raw))

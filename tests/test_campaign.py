@@ -302,3 +302,13 @@ def test_wilson_interval_known_values():
     lo, hi = wilson_interval(10, 10)
     assert hi == pytest.approx(100.0) and lo == pytest.approx(72.25, abs=0.01)
     assert all(math.isnan(v) for v in wilson_interval(0, 0))
+
+
+def test_a_scenario_file_given_as_a_campaign_says_so(tmp_path):
+    from cosim.campaign import load_campaign
+    from cosim.scenario_file import ScenarioFileError
+
+    path = tmp_path / "s.yaml"
+    path.write_text("name: s\nduration_s: 5\ninitial: {altitude_m: 7000, airspeed_mps: 230}\n")
+    with pytest.raises(ScenarioFileError, match=r"scenario file, not a campaign.*ftac run"):
+        load_campaign(path)
