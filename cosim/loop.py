@@ -12,6 +12,7 @@ All randomness of a run comes from its seed through :class:`numpy.random.SeedSeq
 
 from __future__ import annotations
 
+import itertools
 import math
 import operator
 import sys
@@ -47,7 +48,12 @@ _N_STREAMS = 2  # stream 1 is reserved for random parameter draws
 _DEG = 180.0 / math.pi
 # Factors from the SI values the loop records to the logged units of TRUTH_COLUMNS followed by
 # MEASURED_COLUMNS (theta, q, V, alpha, h, phi, beta; theta, q, V, alpha, h).
-_STATE_FACTORS = (_DEG, _DEG, 1.0, _DEG, 1.0, _DEG, _DEG, _DEG, _DEG, 1.0, _DEG, 1.0)
+_STATE_FACTORS = np.array((_DEG, _DEG, 1.0, _DEG, 1.0, _DEG, _DEG, _DEG, _DEG, 1.0, _DEG, 1.0))
+_N_STATES = len(TRUTH_COLUMNS) + len(MEASURED_COLUMNS)
+_RECORD_WIDTH = _N_STATES + 4  # states, then the controller-space commands (4,)
+# Controller-space command (4,) -> the seven actuators: every engine gets the per-engine thrust
+# (cosim.actuators). One fancy index is cheaper than four element writes.
+_EXPAND = np.array([0, 1, 2, 3, 3, 3, 3])
 
 
 def _progress_bar(total: int, enabled: bool, label: str):
@@ -187,15 +193,14 @@ def run_loop(
     theta_ddc = ref.theta_ddot_radps2.tolist()
     v_c = ref.airspeed_mps.tolist()
     v_dc = ref.airspeed_dot_mps2.tolist()
-    u7 = np.empty(N_ACTUATORS)
     out = plant.output()
     departure_reason: str | None = None
     departure_time: float | None = None
     n_logged = n
     # Per-step records, turned into the log's columns once after the loop: appending a tuple
     # costs far less than writing a numpy row slice each step.
-    states: list[tuple[float, ...]] = []  # truth (SI) then measured (SI), 12 values
-    commands: list[list[float]] = []  # controller-space commands (4,)
+    # Truth (SI), measured (SI), then the controller-space commands: _RECORD_WIDTH values.
+    records: list[tuple[float, ...]] = []
     positions: list[np.ndarray] = []  # actuator positions after the step (7,)
     diag_block = np.full((n, n_diag), np.nan)
     # Fault state rows are written only where it changes: (first row, gain, bias, mode).
@@ -220,35 +225,31 @@ def run_loop(
     step_plant = plant.step
     check = monitor.check
     isfinite = math.isfinite
-    add_state = states.append
-    add_command = commands.append
+    add_record = records.append
     add_position = positions.append
     for k in range(n):
         t = k * dt
         meas = measure(out)
         cmd = Command(theta_c[k], theta_dc[k], v_c[k], v_dc[k], theta_ddc[k])
         if step_into is not None:
-            u4 = step_into(t, meas, cmd, diag_block[k]).tolist()
+            u4_array = step_into(t, meas, cmd, diag_block[k])
         else:
-            u4 = np.asarray(step_ctrl(t, meas, cmd), dtype=float).tolist()
+            u4_array = np.asarray(step_ctrl(t, meas, cmd), dtype=float)
             diag = diagnostics()
             try:
                 diag_block[k] = get_diag(diag)
             except KeyError:  # a controller that reports only some diagnostics
                 diag_block[k] = [diag.get(d, math.nan) for d in DIAGNOSTIC_NAMES]
+        u4 = u4_array.tolist()
         u0, u1, u2, u3 = u4
-        u7[0] = u0
-        u7[1] = u1
-        u7[2] = u2
-        u7[3:] = u3  # every engine gets the per-engine thrust (cosim.actuators)
+        u7 = u4_array[_EXPAND]  # a new array (the controller's may be reused next step)
         faults = fault_state(t, out.actuator_positions)
         if schedule.version != fault_version:
             fault_version = schedule.version
             fault_changes.append((k, faults.gain.copy(), faults.bias.copy(), faults.mode.copy()))
-        add_state((out.theta_rad, out.q_radps, out.airspeed_mps, out.alpha_rad, out.altitude_m,
-                   out.phi_rad, out.beta_rad, meas.theta_rad, meas.q_radps, meas.airspeed_mps,
-                   meas.alpha_rad, meas.altitude_m))  # fmt: skip
-        add_command(u4)
+        add_record((out.theta_rad, out.q_radps, out.airspeed_mps, out.alpha_rad, out.altitude_m,
+                    out.phi_rad, out.beta_rad, meas.theta_rad, meas.q_radps, meas.airspeed_mps,
+                    meas.alpha_rad, meas.altitude_m, u0, u1, u2, u3))  # fmt: skip
         if net_every and k % net_every == 0:
             net_samples.append((k, _network_envelope(networks, net_bounds)))
         if not (isfinite(u0) and isfinite(u1) and isfinite(u2) and isfinite(u3)):
@@ -273,12 +274,14 @@ def run_loop(
     log = log[:n_logged]
     # Truth and measured block: SI -> logged units (deg for angles), as in TRUTH_COLUMNS and
     # MEASURED_COLUMNS (the metres and m/s columns keep factor 1).
-    block = np.array(states, dtype=float).reshape(-1, len(TRUTH_COLUMNS) + len(MEASURED_COLUMNS))
-    for i, factor in enumerate(_STATE_FACTORS):
-        log[: len(block), j_truth + i] = block[:, i] * factor if factor != 1.0 else block[:, i]
-    cmd_block = np.array(commands, dtype=float).reshape(-1, 4)
-    log[: len(cmd_block), j_cmd : j_cmd + 3] = cmd_block[:, :3]
-    log[: len(cmd_block), j_cmd + 3 : j_cmd + N_ACTUATORS] = cmd_block[:, 3:4]
+    # fromiter over the flattened records is the cheapest way from Python floats to an array.
+    n_rec = len(records)
+    flat = itertools.chain.from_iterable(records)
+    block = np.fromiter(flat, dtype=float, count=n_rec * _RECORD_WIDTH)
+    block = block.reshape(n_rec, _RECORD_WIDTH)
+    log[:n_rec, j_truth : j_truth + _N_STATES] = block[:, :_N_STATES] * _STATE_FACTORS
+    log[:n_rec, j_cmd : j_cmd + 3] = block[:, _N_STATES : _N_STATES + 3]
+    log[:n_rec, j_cmd + 3 : j_cmd + N_ACTUATORS] = block[:, _N_STATES + 3 :]
     if positions:
         log[: len(positions), j_pos : j_pos + N_ACTUATORS] = np.array(positions)
     log[:, j_diag : j_diag + n_diag] = diag_block[:n_logged]
@@ -287,11 +290,16 @@ def run_loop(
         log[k0:k1, j_gain : j_gain + N_ACTUATORS] = gain
         log[k0:k1, j_bias : j_bias + N_ACTUATORS] = bias
         log[k0:k1, j_mode : j_mode + N_ACTUATORS] = mode
-    j_net = col[NETWORK_COLUMNS[0]]
-    for i, (k0, values) in enumerate(net_samples):
-        k1 = net_samples[i + 1][0] if i + 1 < len(net_samples) else n_logged
-        log[k0:k1, j_net : j_net + len(NETWORK_COLUMNS)] = values
-    columns = {name: np.ascontiguousarray(log[:, j]) for name, j in col.items()}
+    if net_samples:
+        # Each sample holds from its row to the next sample's (the first is row 0).
+        starts = [k0 for k0, _ in net_samples]
+        held = np.diff([*starts, n_logged])
+        values = np.array([v for _, v in net_samples], dtype=float)
+        j_net = col[NETWORK_COLUMNS[0]]
+        log[starts[0] :, j_net : j_net + len(NETWORK_COLUMNS)] = np.repeat(values, held, axis=0)
+    # One transposed copy makes every column a contiguous row: far cheaper than a copy per column.
+    by_column = np.ascontiguousarray(log.T)
+    columns = {name: by_column[j] for name, j in col.items()}
     for a_col in names[j_mode : j_mode + N_ACTUATORS]:
         columns[a_col] = columns[a_col].astype(np.int64)
     departed = departure_reason is not None
@@ -394,8 +402,31 @@ def _network_envelope(networks: list, bounds: list) -> list[float]:
         if net is None or net.n_rules_ == 0:
             values += [nan, nan, c_lo, c_hi, nan, nan, w_lo, w_hi]
             continue
-        c = net.centres_
-        w = net.widths_
-        values += [float(c.min()), float(c.max()), c_lo, c_hi,
-                   float(w.min()), float(w.max()), w_lo, w_hi]  # fmt: skip
+        c_min, c_max = _extent(net.centres_)
+        w_min, w_max = _extent(net.widths_)
+        values += [c_min, c_max, c_lo, c_hi, w_min, w_max, w_lo, w_hi]
     return values
+
+
+def _extent(values: np.ndarray) -> tuple[float, float]:
+    """``(min, max)`` of ``values`` (any shape, at least one element), NaN if any is NaN.
+
+    On the few values of a network's rules, Python's ``min``/``max`` over a list take a fraction
+    of the time of numpy's reductions; ``sum`` is NaN whenever an element is NaN (and for
+    +inf with -inf), and only then is numpy asked, so the result is always numpy's.
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        Float array.
+
+    Returns
+    -------
+    tuple of float
+        Smallest and largest element.
+    """
+    flat = values.ravel().tolist()
+    total = sum(flat)
+    if total != total:
+        return float(values.min()), float(values.max())
+    return min(flat), max(flat)

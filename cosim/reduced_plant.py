@@ -251,20 +251,16 @@ class ReducedPlant:
         self._k += 1
         # Time from the step count, so it never drifts from k * dt by accumulated rounding.
         self._t_s = self._k * self.dt_s
-        return self.output()
+        v, a, q, th, h = self._state.tolist()
+        # As output(), inline: this runs once per step.
+        return PlantOutput(self._t_s, v, a, q, th, h, bank.positions.copy())
 
     def output(self) -> PlantOutput:
         """The true state now (lateral-directional fields are zero on this plant)."""
         v, a, q, th, h = self._state.tolist()
-        return PlantOutput(
-            t_s=self._t_s,
-            airspeed_mps=v,
-            alpha_rad=a,
-            q_radps=q,
-            theta_rad=th,
-            altitude_m=h,
-            actuator_positions=self._bank.positions.copy(),
-        )
+        # Positional arguments (t_s, V, alpha, q, theta, h, positions): half the cost of
+        # keywords, and this runs once per step.
+        return PlantOutput(self._t_s, v, a, q, th, h, self._bank.positions.copy())
 
     def close(self) -> None:
         """Nothing to release; present for the contract."""

@@ -29,6 +29,9 @@ NOISE_CHANNELS: tuple[str, ...] = (
 )
 # Factor from each channel's unit in the scenario to the SI unit of the Measurement.
 _TO_SI = (math.pi / 180.0, math.pi / 180.0, 1.0, math.pi / 180.0, 1.0)
+# Actuator entries copied into the controller-space vector; entry 3 is then overwritten with the
+# mean engine thrust (engines are entries 3-6, cosim.plant).
+_CONTROLLER_SPACE = np.array([0, 1, 2, 3])
 
 
 class Sensors:
@@ -81,9 +84,11 @@ class Sensors:
         Measurement
             Noisy theta, q, V, alpha, h (SI) at ``output.t_s``; ``actuators`` shape (4,).
         """
-        # Plain floats are cheaper than numpy on 7 values; engines are entries 3-6 (cosim.plant).
-        p = output.actuator_positions.tolist()
-        actuators = np.array([p[0], p[1], p[2], 0.25 * (p[3] + p[4] + p[5] + p[6])])
+        # The thrust mean on plain floats, cheaper than numpy on 4 values.
+        positions = output.actuator_positions
+        p = positions.tolist()
+        actuators = positions[_CONTROLLER_SPACE]  # a new array: surfaces, then a slot for thrust
+        actuators[3] = 0.25 * (p[3] + p[4] + p[5] + p[6])
         if not self._noisy:
             return Measurement(
                 output.t_s,

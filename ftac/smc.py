@@ -854,7 +854,7 @@ class SlidingModeController:
             c.airspeed_dot_mps2, *self._begin_args,
         )  # fmt: skip
         for row in self.kernel_firing_:
-            np.exp(row, out=row)
+            np.exp(row, row)  # in place; a positional ``out`` is cheaper than the keyword
         smc_finish_kernel(*self._finish_args, diagnostics_out)
         return self.kernel_u_
 
