@@ -149,11 +149,9 @@ def test_every_public_parameter_is_documented(module_name):
     assert gaps == [], f"undocumented parameters in {module_name}: {', '.join(gaps)}"
 
 
-@pytest.mark.parametrize("module_name", sorted(EXEMPT_MODULES))
-def test_exemptions_are_still_needed(module_name):
-    assert undocumented(module_name), (
-        f"{module_name} documents every parameter now: remove it from EXEMPT_MODULES"
-    )
+def test_exemptions_are_still_needed():
+    clean = [m for m in sorted(EXEMPT_MODULES) if not undocumented(m)]
+    assert not clean, f"{', '.join(clean)} document every parameter now: remove from EXEMPT_MODULES"
 
 
 # --------------------------------------------------------------------------------------------
