@@ -73,3 +73,12 @@ def _no_global_state_change() -> Iterator[None]:
         os.chdir(cwd)  # so one offender does not cascade into every later test
     if problems:
         pytest.fail("test changed global state: " + "; ".join(problems), pytrace=False)
+
+
+@pytest.fixture(scope="module")
+def trim():
+    """The nominal reduced model trimmed at 7000 m, 230 m/s, level (the paper's condition)."""
+    from aircraft.b747_params import B747Params
+    from aircraft.trim import trim_reduced
+
+    return trim_reduced(B747Params(), 7000.0, 230.0)

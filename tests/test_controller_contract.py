@@ -3,17 +3,12 @@ behaves as a new one, two instances share nothing, diagnostics carry every name.
 
 import numpy as np
 import pytest
-from _baseline_loop import hold, measurement, trim_7000_230
+from _baseline_loop import hold, measurement
 
 from ftac.controller import DIAGNOSTIC_NAMES, Controller
 from ftac.registry import CONTROLLERS, make_controller
 
 DT = 0.01
-
-
-@pytest.fixture(scope="module")
-def trim():
-    return trim_7000_230()
 
 
 def _disturbed(trim):

@@ -3,18 +3,11 @@
 import numpy as np
 import pytest
 
-from aircraft.b747_params import B747Params
 from aircraft.errors import FtacError
-from aircraft.trim import trim_reduced
 from ftac.controller import DIAGNOSTIC_NAMES, Command, Controller, Measurement
 from ftac.registry import make_controller
 
 NAMES = ("scfnn", "self_learning", "fls", "fixed_smc")
-
-
-@pytest.fixture(scope="module")
-def trim():
-    return trim_reduced(B747Params(), 7000.0, 230.0)
 
 
 def _drive(ctrl, trim, n=200, dq=0.0):

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from _baseline_loop import hold, measurement, step_metrics, step_response, trim_7000_230
+from _baseline_loop import hold, measurement, step_metrics, step_response
 
 from aircraft.b747_params import B747Params
 from aircraft.errors import FtacError
@@ -16,11 +16,6 @@ from ftac.indi import INDIController
 from ftac.registry import make_controller
 
 DT = 0.01
-
-
-@pytest.fixture(scope="module")
-def trim():
-    return trim_7000_230()
 
 
 def test_registry_builds_a_controller():

@@ -10,16 +10,10 @@ from aircraft.actuator_limits import limits_for
 from aircraft.b747_params import B747Params
 from aircraft.errors import FtacError
 from aircraft.reduced_model import Q, V, derivatives
-from aircraft.trim import trim_reduced
 from ftac.controller import Command, Measurement
 from ftac.estimators import FixedBounds
 from ftac.registry import make_controller
 from ftac.smc import SlidingModeController, channel_saturated
-
-
-@pytest.fixture(scope="module")
-def trim():
-    return trim_reduced(B747Params(), 7000.0, 230.0)
 
 
 def _meas(trim, theta=None, q=0.0, v=None):
